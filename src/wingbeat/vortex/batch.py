@@ -40,13 +40,17 @@ def _run_all(
     snaps: Any,
     outs: Any,
     wakes: Any,
+    boxes: Any,
+    carries: Any,
     order: IntArr,
     nws: IntArr,
 ) -> None:  # compiled: numba typed lists of each plate's kernel arguments
     """``run_plate`` on plate ``order[j]`` for every j, in parallel; wake sizes into ``nws``."""
     for j in prange(order.size):
         k = order[j]
-        nws[k] = run_plate(kins[k], settings[k], binvs[k], core2[k], snaps[k], outs[k], wakes[k])
+        nws[k] = run_plate(
+            kins[k], settings[k], binvs[k], core2[k], snaps[k], outs[k], wakes[k], boxes[k], carries[k]
+        )
 
 
 def run_plates(
@@ -70,7 +74,9 @@ def run_plates(
     snapshots = [None] * len(plates) if snapshots is None else list(snapshots)
     jobs = [p.prepare(m, s) for p, m, s in zip(plates, motions, snapshots)]
     serial = typed.List([j.kernel_args[1]._replace(parallel_min=2**62) for j in jobs])
-    kins, binvs, snaps, outs, wakes = (typed.List([j.kernel_args[i] for j in jobs]) for i in (0, 2, 4, 5, 6))
+    kins, binvs, snaps, outs, wakes, boxes, carries = (
+        typed.List([j.kernel_args[i] for j in jobs]) for i in (0, 2, 4, 5, 6, 7, 8)
+    )
     core2 = np.array([j.kernel_args[3] for j in jobs])
     order = np.argsort([-j.motion.n_steps for j in jobs], kind="stable").astype(np.int64)
     nws = np.zeros(len(jobs), dtype=np.int64)
@@ -81,10 +87,10 @@ def run_plates(
     try:
         if _threads_usable():
             with numba.parallel_chunksize(1):
-                _run_all(kins, serial, binvs, core2, snaps, outs, wakes, order, nws)
+                _run_all(kins, serial, binvs, core2, snaps, outs, wakes, boxes, carries, order, nws)
         else:  # a forked child of a process whose Numba threads already ran: one plate at a time
             for k in order:
-                nws[k] = run_plate(kins[k], serial[k], binvs[k], core2[k], snaps[k], outs[k], wakes[k])
+                nws[k] = run_plate(*jobs[k].kernel_args[:1], serial[k], *jobs[k].kernel_args[2:])
     finally:
         numba.set_num_threads(previous)
         if watch is not None:

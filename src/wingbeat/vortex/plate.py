@@ -46,7 +46,7 @@ from wingbeat.vortex.plate_checks import (
 from wingbeat.vortex.result import SectionResult
 from wingbeat.vortex.settings import LAMB_OSEEN_ALPHA, CoreModel, KernelSettings
 from wingbeat.vortex.spec import VortexSpec
-from wingbeat.vortex.wake import allocate_wake
+from wingbeat.vortex.wake import allocate_wake, future_boxes
 
 #: the defaults of every setting come from the one spec, the fluid's from the Earth atmosphere
 _D = VortexSpec()
@@ -345,12 +345,10 @@ class VortexPlate:
         kin = stepper.Kinematics(
             *(np.ascontiguousarray(getattr(motion, k), dtype=np.float64) for k in stepper.Kinematics._fields)
         )
-        return PlateJob(
-            motion,
-            steps,
-            float(u_ref),
-            (kin, self.settings(u_ref), self._binv, float(self._bound_core2), snap_index, out, wake),
-        )
+        boxes = np.empty((n, 4))
+        future_boxes(kin.x, kin.y, self.chord * max(self.pivot, 1.0 - self.pivot), boxes)
+        args = (kin, self.settings(u_ref), self._binv, float(self._bound_core2), snap_index, out, wake)
+        return PlateJob(motion, steps, float(u_ref), (*args, boxes, stepper.allocate_carry(self.n_elements)))
 
     def finish(self, job: PlateJob, nw: int, wall: float) -> SectionResult:
         """The :class:`SectionResult` of a prepared run whose kernel returned the wake size ``nw``."""
@@ -412,7 +410,7 @@ class VortexPlate:
 
 class PlateJob(NamedTuple):
     """A prepared plate run: the motion, the snapshot steps, U_ref and the kernel's arguments
-    ``(kinematics, settings, B^-1, bound core^2, snapshot slots, outputs, wake)``."""
+    ``(kinematics, settings, B^-1, bound core^2, snapshot slots, outputs, wake, boxes, carry)``."""
 
     motion: PlanarMotion
     steps: NDArray[np.int64]

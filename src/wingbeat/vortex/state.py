@@ -46,6 +46,27 @@ class Outputs(NamedTuple):
     snapshot_origin: np.ndarray
 
 
+class Carry(NamedTuple):
+    """What one plate step hands the next, so that a run can stop and go on where it stopped.
+
+    ``count`` = (steps done, wake size, index of the last trailing-edge vortex shed, of the
+    last leading-edge vortex; -1: none); ``last`` = (t, pivot x, pivot y, dt) of the last step
+    done; ``edges`` = its leading- and trailing-edge positions (x, y, x, y); ``bound`` (4, N_v)
+    its bound vortices' x, y and circulations and the elements' circulation integrals (the
+    unsteady-Bernoulli term). A fresh carry is the plate at rest before its first step.
+    """
+
+    count: np.ndarray
+    last: np.ndarray
+    edges: np.ndarray
+    bound: np.ndarray
+
+
+def allocate_carry(nv: int) -> Carry:
+    """The carry of a plate of ``nv`` elements that has not moved yet."""
+    return Carry(np.array([0, 0, -1, -1], dtype=np.int64), np.zeros(4), np.zeros(4), np.zeros((4, nv)))
+
+
 def allocate_outputs(n: int, nv: int, n_snapshots: int, capacity: int) -> Outputs:
     """Zeroed output arrays for ``n`` steps of a plate of ``nv`` elements."""
 

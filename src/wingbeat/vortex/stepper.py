@@ -45,18 +45,17 @@ from wingbeat.vortex.shedding import (
     schur_solve,
     thin_airfoil_a0,
 )
-from wingbeat.vortex.state import Kinematics, Outputs, allocate_outputs
+from wingbeat.vortex.state import Carry, Kinematics, Outputs, allocate_carry, allocate_outputs
 from wingbeat.vortex.wake import (
     Wake,
     advect_wake,
     append_vortex,
-    future_boxes,
     grow_cores,
     merge_far_wake,
     newborn_age,
 )
 
-__all__ = ["Kinematics", "Outputs", "allocate_outputs", "run_plate"]
+__all__ = ["Carry", "Kinematics", "Outputs", "allocate_carry", "allocate_outputs", "run_plate"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -174,12 +173,18 @@ def run_plate(
     snap_index: IntArr,
     out: Outputs,
     wake: Wake,
+    boxes: Arr,
+    carry: Carry,
 ) -> int:
-    """Advance the plate through every sample of ``kin`` from rest; return the final wake size.
+    """Advance the plate through every sample of ``kin``, from where ``carry`` left it (a fresh
+    carry: from rest); return the final wake size and leave the plate's state in ``carry``.
 
     ``binv`` is the inverse of the bound-on-collocation influence matrix (constant in the
     plate frame), ``bound_core2`` the squared core of the bound vortices, ``snap_index[i]``
-    the snapshot slot of step ``i`` (or -1). The vortex impulse ``S = sum Gamma (r - o)``,
+    the snapshot slot of step ``i`` (or -1), ``boxes[i]`` the box that holds the plate from step
+    ``i`` on (:func:`~wingbeat.vortex.wake.future_boxes`, the far-wake merge rule). Run in
+    pieces, one motion gives the same bits as in one call (the wake's velocity is computed at
+    the end of every step, the last too, for the step that follows). The vortex impulse ``S = sum Gamma (r - o)``,
     ``Q = sum Gamma |r - o|^2`` of the state at the end of steps ``i-1`` and ``i`` is taken
     about the mid-step pivot ``o`` held fixed over the difference, so the backward
     difference is centred at ``t_{i-1/2}`` and a bound vortex translating with the plate
@@ -195,9 +200,13 @@ def run_plate(
     dc = c / nv
     bx, by, cx, cy = np.empty(nv), np.empty(nv), np.empty(nv), np.empty(nv)
     bd2 = np.full(nv, bound_core2)
-    bxp, byp, gb_prev = np.zeros(nv), np.zeros(nv), np.zeros(nv)
+    # the state carried from step to step lives in ``carry`` (views written in place)
+    bxp, byp, gb_prev, q_prev = carry.bound[0], carry.bound[1], carry.bound[2], carry.bound[3]
+    le_p, te_p = carry.edges[0:2], carry.edges[2:4]
+    step0, nw, last_te, last_le = carry.count[0], carry.count[1], carry.count[2], carry.count[3]
+    t_last, x_last, y_last, dt_prev = carry.last[0], carry.last[1], carry.last[2], carry.last[3]
     gb, zt, zl, r0 = np.zeros(nv), np.empty(nv), np.empty(nv), np.empty(nv)
-    q_prev, q_now = np.zeros(nv), np.empty(nv)
+    q_now = np.empty(nv)
     ufx, ufy, utx, uty, ulx, uly = (
         np.empty(nv),
         np.empty(nv),
@@ -208,15 +217,7 @@ def run_plate(
     )
     at, al = np.empty(nv), np.empty(nv)
     r02 = s.core_radius * s.core_radius
-    nw = 0
-    last_te = -1
-    last_le = -1
-    dt_prev = 0.0
-    le_p = np.zeros(2)
-    te_p = np.zeros(2)
     a0 = np.zeros(3)
-    boxes = np.empty((n, 4))
-    future_boxes(kin.x, kin.y, c * max(s.pivot, 1.0 - s.pivot), boxes)
     for i in range(n):
         ex, ey = math.cos(kin.theta[i]), math.sin(kin.theta[i])
         nx, ny = -ey, ex
@@ -226,7 +227,7 @@ def run_plate(
         _plate_points(lex, ley, ex, ey, dc, nv, bx, by, cx, cy)
         ox, oy = kin.x[i], kin.y[i]
         sxp, syp, qp = 0.0, 0.0, 0.0
-        if i == 0:
+        if step0 + i == 0:
             dt = kin.t[1] - kin.t[0]
             # from rest at t[0]: previous edge positions by backward extrapolation
             om, vx, vy = kin.theta_dot[0], kin.x_dot[0], kin.y_dot[0]
@@ -235,8 +236,8 @@ def run_plate(
             te_p[0] = tex - dt * (vx - om * (tey - kin.y[0]))
             te_p[1] = tey - dt * (vy + om * (tex - kin.x[0]))
         else:
-            dt = kin.t[i] - kin.t[i - 1]
-            ox, oy = 0.5 * (kin.x[i - 1] + kin.x[i]), 0.5 * (kin.y[i - 1] + kin.y[i])
+            dt = kin.t[i] - t_last
+            ox, oy = 0.5 * (x_last + kin.x[i]), 0.5 * (y_last + kin.y[i])
             sxp, syp, qp = _impulse_about(bxp, byp, gb_prev, nv, wake, nw, ox, oy)
             advect_wake(
                 wake.x,
@@ -285,11 +286,11 @@ def run_plate(
         last_le = -1
         if shed_lev:
             last_le = nw
-            nw = append_vortex(wake, nw, lvx, lvy, g_l, new_core2, kin.t[i] - age0, 1, i)
+            nw = append_vortex(wake, nw, lvx, lvy, g_l, new_core2, kin.t[i] - age0, 1, step0 + i)
             if nw == last_le:
                 last_le = -1
         last_te = nw
-        nw = append_vortex(wake, nw, tvx, tvy, g_t, new_core2, kin.t[i] - age0, 0, i)
+        nw = append_vortex(wake, nw, tvx, tvy, g_t, new_core2, kin.t[i] - age0, 0, step0 + i)
         if nw == last_te:
             last_te = -1
         out.gamma_lev[i] = g_l
@@ -310,6 +311,7 @@ def run_plate(
         byp[:] = by
         le_p[0], le_p[1], te_p[0], te_p[1] = lex, ley, tex, tey
         dt_prev = dt
+        t_last, x_last, y_last = kin.t[i], kin.x[i], kin.y[i]
         # far-wake amalgamation after the loads: the next step's impulse difference starts
         # from the merged state, which has the same first moment
         newest = min(last_te if last_te >= 0 else nw, last_le if last_le >= 0 else nw)
@@ -326,21 +328,23 @@ def run_plate(
             out.snapshot_y[k, :nw] = wake.y[:nw]
             out.snapshot_gamma[k, :nw] = wake.gamma[:nw]
             out.snapshot_origin[k, :nw] = wake.origin[:nw]
-        if i < n - 1:
-            wake_velocity(
-                wake.x,
-                wake.y,
-                wake.gamma,
-                wake.core2,
-                nw,
-                bx,
-                by,
-                gb,
-                bd2,
-                nv,
-                s.core_model,
-                wake.ux,
-                wake.uy,
-                s.parallel_min,
-            )
+        # the wake velocity that the next step moves the wake with (after the last step too: pieces)
+        wake_velocity(
+            wake.x,
+            wake.y,
+            wake.gamma,
+            wake.core2,
+            nw,
+            bx,
+            by,
+            gb,
+            bd2,
+            nv,
+            s.core_model,
+            wake.ux,
+            wake.uy,
+            s.parallel_min,
+        )
+    carry.count[0], carry.count[1], carry.count[2], carry.count[3] = step0 + n, nw, last_te, last_le
+    carry.last[0], carry.last[1], carry.last[2], carry.last[3] = t_last, x_last, y_last, dt_prev
     return nw
