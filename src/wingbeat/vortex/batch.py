@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from wingbeat.motion import PlanarMotion
 from wingbeat.vortex.kernels import threads_usable as _threads_usable
-from wingbeat.vortex.plate import VortexPlate
+from wingbeat.vortex.plate import PlateJob, VortexPlate
 from wingbeat.vortex.result import SectionResult
 from wingbeat.vortex.stepper import run_plate
 
@@ -73,6 +73,15 @@ def run_plates(
         raise ValueError("run_plates: one motion per plate")
     snapshots = [None] * len(plates) if snapshots is None else list(snapshots)
     jobs = [p.prepare(m, s) for p, m, s in zip(plates, motions, snapshots)]
+    t0 = time.perf_counter()
+    nws = run_jobs(jobs, threads, progress)
+    wall = time.perf_counter() - t0
+    return [p.finish(j, int(n), wall) for p, j, n in zip(plates, jobs, nws)]
+
+
+def run_jobs(jobs: Sequence[PlateJob], threads: int = 0, progress: bool = False) -> IntArr:
+    """Run prepared plate jobs (:meth:`VortexPlate.prepare`) in one parallel compiled call; the
+    final wake size of each (the outputs, wakes and carries of the jobs are filled in place)."""
     serial = typed.List([j.kernel_args[1]._replace(parallel_min=2**62) for j in jobs])
     kins, binvs, snaps, outs, wakes, boxes, carries = (
         typed.List([j.kernel_args[i] for j in jobs]) for i in (0, 2, 4, 5, 6, 7, 8)
@@ -83,20 +92,19 @@ def run_plates(
     previous = numba.get_num_threads()
     numba.set_num_threads(min(previous, threads) if threads > 0 else previous)
     watch = _ProgressWatch([j.kernel_args[5].n_wake for j in jobs]) if progress else None
-    t0 = time.perf_counter()
     try:
         if _threads_usable():
             with numba.parallel_chunksize(1):
                 _run_all(kins, serial, binvs, core2, snaps, outs, wakes, boxes, carries, order, nws)
         else:  # a forked child of a process whose Numba threads already ran: one plate at a time
             for k in order:
-                nws[k] = run_plate(*jobs[k].kernel_args[:1], serial[k], *jobs[k].kernel_args[2:])
+                a = jobs[k].kernel_args
+                nws[k] = run_plate(a[0], serial[k], *a[2:])
     finally:
         numba.set_num_threads(previous)
         if watch is not None:
             watch.stop()
-    wall = time.perf_counter() - t0
-    return [p.finish(j, int(n), wall) for p, j, n in zip(plates, jobs, nws)]
+    return nws
 
 
 class _ProgressWatch:

@@ -21,15 +21,19 @@ from wingbeat.vortex.settings import NAMES
 Snapshots = str | int | Sequence[int] | None
 
 
-def check_bounded(motion: PlanarMotion, gamma_bound: np.ndarray, force: np.ndarray, chord: float) -> None:
+def check_bounded(
+    motion: PlanarMotion, gamma_bound: np.ndarray, force: np.ndarray, chord: float, u_max: float | None = None
+) -> None:
     """Refuse a run whose plate circulation ran away or went non-finite.
 
     A plate's bound circulation cannot physically exceed that of a steady plate broadside to
     the fastest flow it meets, ``pi c U_max`` (thin-airfoil theory at 90 deg); ten times that
-    (``U_max`` the fastest point of the plate) is the bound. A runaway shedding feedback
-    (docs/vortex.md, "Known limits") crosses it within a few steps.
+    (``U_max`` the fastest point of the plate, over ``motion`` unless given: a piece of a longer
+    motion is judged by the whole's) is the bound. A runaway shedding feedback (docs/vortex.md,
+    "Known limits") crosses it within a few steps.
     """
-    u_max = float(np.max(np.hypot(motion.x_dot, motion.y_dot) + np.abs(motion.theta_dot) * chord))
+    if u_max is None:
+        u_max = float(np.max(np.hypot(motion.x_dot, motion.y_dot) + np.abs(motion.theta_dot) * chord))
     limit = 10.0 * math.pi * chord * max(u_max, 1e-300)
     total = np.abs(gamma_bound.sum(axis=1))
     bad = ~np.isfinite(total) | (total > limit) | ~np.all(np.isfinite(force), axis=1)
