@@ -130,7 +130,7 @@ class FreeFlight:
         self.kin = case.kinematics
         self.grid = StageGrid(self.kin.period_s, self.steps_per_cycle)
         self.h = self.grid.h
-        self.added_inertia = bool(added_inertia)
+        self.added_inertia = bool(added_inertia) or aero == "full-coupled"
         self.added_mass = fly_added_mass(case, config) if self.added_inertia else None
         self.bodies = fly_bodies(
             case.morphology, config, None if self.added_mass is None else self.added_mass.as_list()
@@ -200,8 +200,11 @@ class FreeFlight:
             raise InputError("cycles", f"must be an integer >= 1, got {cycles}")
         n = int(cycles) * self.steps_per_cycle
         wall = _time.perf_counter()
-        out, record = self.recorder(self.system, self.loads, n, progress)
         Pi = self.start_impulse(trim, impulse)
+        start = getattr(self.loads, "start", None)
+        if start is not None:  # lockstep loads: plates at rest, for a run of n steps
+            start(n * self.h)
+        out, record = self.recorder(self.system, self.loads, n, progress)
         x0, R0, V0 = self.initial_state(Pi)
         self.system.simulate(0.0, x0, R0, V0, self.h, n, record=record)
         return self.result(out, cycles, _time.perf_counter() - wall, Pi)
@@ -212,7 +215,24 @@ class FreeFlight:
         """The initial impulse of :meth:`run`: ``impulse``, else the trimmed (or first-order) one."""
         if impulse is not None:
             return np.asarray(impulse, dtype=float)
+        if self.aero == "full-coupled":  # shooting would need the plates: the coupled QS fly's start
+            return self.stand_in().start_impulse(trim)
         return self.trimmed_initial_impulse() if trim else self.periodic_initial_impulse()
+
+    def stand_in(self) -> FreeFlight:
+        """The same fly with the coupled quasi-steady loads and the added inertia in the mass
+        matrix: the trimmed start of ``aero="full-coupled"`` (its shooting would run the plates)."""
+        return FreeFlight(
+            self.case,
+            aero="quasi-steady-coupled",
+            gravity=bool(self.gravity[2] != 0.0),
+            fixed_body=self.fixed_body,
+            steps_per_cycle=self.steps_per_cycle,
+            config=self.config,
+            initial_attitude=SO3(self.R0).log(),
+            coupled_stations=self.coupled_stations,
+            added_inertia=True,
+        )
 
     @staticmethod
     def recorder(
@@ -222,7 +242,11 @@ class FreeFlight:
         s = system
         out: dict[str, list[object]] = {k: [] for k in _RECORDED}
 
+        advance = getattr(loads, "advance", None)  # lockstep loads step their plates here
+
         def record(i: int, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> None:
+            if advance is not None and i < n:
+                advance(i, t, x, R, V)
             _, lam = s.solve(t, x, R, V)
             CL = s.constraint_loads(t, x, R, V, lam)
             out["t"].append(t)

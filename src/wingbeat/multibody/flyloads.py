@@ -56,7 +56,7 @@ __all__ = [
     "quasi_steady_table",
 ]
 
-AERO_MODES = ("quasi-steady", "quasi-steady-coupled", "full", "off")
+AERO_MODES = ("quasi-steady", "quasi-steady-coupled", "full", "full-coupled", "off")
 COUPLED_STATIONS = 16  # default span stations of the coupled quasi-steady loads
 
 
@@ -299,7 +299,9 @@ def load_model(
 ) -> LoadModel:
     """The :class:`LoadModel` of an ``aero`` mode (one of :data:`AERO_MODES`); with
     ``added_inertia`` the quasi-steady loads leave out their added-mass term (it is in the mass
-    matrix; the full model's tabulated loads carry the BEM added inertia and are refused)."""
+    matrix; the full model's tabulated loads carry the BEM added inertia and are refused).
+    ``"full-coupled"`` (:class:`~wingbeat.multibody.flylockstep.LockstepFullLoads`, the vortex
+    plates stepped with the integrator) needs ``added_inertia``."""
     if aero == "off":
         return TabulatedLoads(None, motion)
     if aero == "full":
@@ -312,6 +314,12 @@ def load_model(
         return TabulatedLoads(full_model_table(case, motion.grid.times()), motion)
     comps = qs_components(added_inertia) if added_inertia else None
     hover = quasi_steady_table(case, motion.angles, comps)
+    if aero == "full-coupled":
+        from wingbeat.multibody.flylockstep import LockstepFullLoads
+
+        if not added_inertia:
+            raise InputError("added_inertia", "aero 'full-coupled' needs the added inertia in the mass matrix")
+        return LockstepFullLoads(case, motion, config, hover)
     if aero == "quasi-steady":
         return TabulatedLoads(hover, motion)
     return CoupledQuasiSteadyLoads(case, motion, config, stations, hover, comps)

@@ -1,0 +1,279 @@
+"""``--aero full-coupled``: the full model's vortex plates in lockstep with the multibody equations.
+
+Every spanwise station of both wings has its own vortex plate (the full model's
+:class:`~wingbeat.section_model.SectionModel`, the case's ``[full_model]`` settings and
+stations), advanced one integrator step at a time (:class:`~wingbeat.vortex.stepped.SteppedPlates`,
+all plates in one parallel compiled call per step). Nothing is tabulated and nothing assumes
+hover: each section moves relative to the still air with
+
+* the prescribed wing motion relative to the body, as in the full model (``x = r alpha``,
+  ``y = r gamma``, ``theta = -beta``, :func:`wingbeat.stations.station_motion`), plus
+* the body's own motion at the section: ``u_b = v_joint + omega x (r e_span)`` (body axes)
+  resolved on the section's stroke and normal directions, and ``-omega . e_span`` on its pitch
+  rate. The section plane's own rotation is left out, as strip theory leaves out the stroke's.
+
+The left wing is the right wing of the mirrored motion (``S v``, ``-S omega``), mirrored back.
+The added inertia is in the mass matrix (:mod:`.added_inertia`, the same BEM sections), so the
+loads are the plates' circulatory loads only (nothing counted twice).
+
+**The step.** At ``t_i`` (the record callback, after the projection) the body's part of every
+section's velocity is known; over ``(t_i, t_i + h]`` it is extrapolated linearly from its values
+at ``t_{i-1}`` and ``t_i`` (the wings' own part is exact at every plate sub-step) and the plates
+step through it (``m`` sub-steps per step, the full model's ``min_steps_per_chord`` rule). The
+RK4 stages at ``t_i``, ``t_i + h/2`` and ``t_i + h`` then take the plates' loads at those times
+(at ``h/2`` the mean of the two neighbouring sub-steps when ``m`` is odd). With the body fixed
+the plates step through exactly the full model's section motions (test).
+
+**Far-wake merging** needs the box each plate stays in for the rest of the run
+(:mod:`wingbeat.vortex.stepped`): here the prescribed path's box (a whole stroke, or the rest of
+the run when less is left), moved with the body's displacement so far. A body that later drifts
+back by more than ``merge_distance_chords`` into wake it left behind meets merged vortices there.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from wingbeat.frames import SectionFrame
+from wingbeat.liegroup import FloatArray
+from wingbeat.motion import PlanarMotion
+from wingbeat.multibody.flygrid import StageGrid, WingMotion
+from wingbeat.multibody.flymodel import S_MIRROR, FlyConfig
+from wingbeat.stations import station_motion, stations, substeps
+
+if TYPE_CHECKING:
+    from wingbeat.case import Case
+    from wingbeat.multibody.flyloads import WingLoadTable
+    from wingbeat.vortex.stepped import SteppedPlates
+
+__all__ = ["LockstepError", "LockstepFullLoads"]
+
+
+class LockstepError(ValueError):
+    """The lockstep loads were asked for at a time outside the step the plates have reached."""
+
+
+class LockstepFullLoads:
+    """Wing loads of the vortex plates stepped with the integrator (see the module docstring).
+
+    Parameters
+    ----------
+    case : wingbeat.case.Case
+    motion : WingMotion
+        The wings' prescribed motion on the stage grid (to turn loads into wing axes).
+    config : FlyConfig
+    hover : WingLoadTable
+        Quasi-steady hover loads without their added-mass term, for the initial-impulse estimate.
+    """
+
+    quasi_hover = False
+
+    def __init__(self, case: Case, motion: WingMotion, config: FlyConfig, hover: WingLoadTable):
+        fm = case.full_model
+        self.case, self.motion, self.hover = case, motion, hover
+        self.kin = case.kinematics
+        self.grid: StageGrid = motion.grid
+        self.h = self.grid.h
+        self.stations = stations(case.morphology, fm.span_stations, fm.one_station)
+        self.joints = (config.joint(0), config.joint(1))
+        self.width = np.array([st.width_m for st in self.stations])
+        self.radius = np.array([st.radius_m for st in self.stations])
+        pivot = case.morphology.pivot_fraction
+        t = np.arange(self.grid.steps_per_cycle + 1) * self.h
+        one = [station_motion(self.kin.evaluate(t), t, st.radius_m) for st in self.stations]
+        self.m = [
+            substeps(mo, st.chord_m, pivot, fm.min_steps_per_chord) for mo, st in zip(one, self.stations)
+        ]
+        self.reach = [st.chord_m * max(pivot, 1.0 - pivot) for st in self.stations]
+        self._cycle = [self._fine_motion(k, 0.0, self.kin.period_s) for k in range(len(self.stations))]
+        self.t_end: float | None = None
+        self.plates: SteppedPlates | None = None
+
+    # set-up -----------------------------------------------------------------------------------
+    def _fine_motion(self, k: int, t0: float, t1: float) -> PlanarMotion:
+        """Station ``k``'s prescribed motion sampled on its plate grid over ``[t0, t1]``."""
+        n = max(1, round((t1 - t0) / self.h * self.m[k]))
+        t = t0 + (t1 - t0) * np.arange(n + 1) / n
+        return station_motion(self.kin.evaluate(t), t, float(self.radius[k]))
+
+    def _new_plates(self) -> SteppedPlates:
+        from wingbeat.section_model import SectionModel
+        from wingbeat.strip import STATION_THREADS
+        from wingbeat.vortex.stepped import SteppedPlates
+
+        plates, u_max = [], []
+        for _side in (0, 1):
+            for st, cyc in zip(self.stations, self._cycle, strict=True):
+                plate = SectionModel.of_case(self.case, st.chord_m).plate()
+                plate.lesp_reference_speed = float(np.sqrt(np.mean(cyc.x_dot**2 + cyc.y_dot**2)))
+                plates.append(plate)
+                u_max.append(
+                    float(np.max(np.hypot(cyc.x_dot, cyc.y_dot) + np.abs(cyc.theta_dot) * st.chord_m))
+                )
+        return SteppedPlates(plates, u_max, threads=STATION_THREADS)
+
+    def start(self, t_end: float | None = None) -> None:
+        """Plates at rest, for a run that ends at ``t_end`` (None: open-ended)."""
+        S = len(self.stations)
+        self.t_end = t_end
+        self.plates = self._new_plates()
+        self.t_now = math.nan
+        self.delta_prev: FloatArray | None = None
+        self.offset = np.zeros((2, S, 3))  # body-made displacement of each section (x, y, theta)
+        self.x_end = np.zeros(S)  # prescribed x at the step's end (continued when there is deviation)
+        self.last = np.zeros((2 * S, 3))  # (fx, fy, moment) of each plate at t_i
+        self._last_speed = np.zeros((2 * S, 3))  # its (x_dot, y_dot, theta_dot) there
+        self.history: list[FloatArray] = []  # (fx, fy, moment) of every plate at every step time
+        self.t_step = math.nan
+        self.stage: dict[int, tuple[FloatArray, FloatArray]] = {}
+
+    # one step -----------------------------------------------------------------------------------
+    def body_part(self, t: float, V: FloatArray) -> FloatArray:
+        """(2, S, 3): the body's part of each section's (x_dot, y_dot, theta_dot) at ``t``."""
+        frame = SectionFrame.from_angles(self.kin.evaluate(np.array([t])))
+        e_span, e_stroke, e_up = frame.e_span[0], frame.e_stroke[0], frame.e_up[0]
+        v0, w = V[0, :3], V[0, 3:]
+        out = np.zeros((2, len(self.stations), 3))
+        for side in (0, 1):
+            v_root = v0 + np.cross(w, self.joints[side])
+            vr, wr = (v_root, w) if side == 0 else (S_MIRROR @ v_root, -(S_MIRROR @ w))
+            u = vr[None, :] + self.radius[:, None] * np.cross(wr, e_span)[None, :]
+            out[side, :, 0] = u @ e_stroke
+            out[side, :, 1] = u @ e_up
+            out[side, :, 2] = -(wr @ e_span)
+        return out
+
+    def advance(self, i: int, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> None:
+        """Step the plates over ``(t, t + h]`` from the state at ``t`` (``i`` = step index)."""
+        if self.plates is None or (i == 0) != math.isnan(self.t_now):
+            raise LockstepError("LockstepFullLoads.advance: start() first, then every step in order")
+        first = i == 0
+        delta = self.body_part(t, V)
+        slope = np.zeros_like(delta) if self.delta_prev is None else (delta - self.delta_prev) / self.h
+        S = len(self.stations)
+        pieces: list[PlanarMotion] = [None] * (2 * S)  # type: ignore[list-item]
+        for k in range(S):
+            p = self._prescribed(k, t, first)
+            self.x_end[k] = p.x[-1]
+            for side in (0, 1):
+                piece, self.offset[side, k] = _with_body(
+                    p, t, delta[side, k], slope[side, k], self.offset[side, k]
+                )
+                pieces[side * S + k] = piece if first else _drop_first(piece)
+        ahead = [self._ahead(j % S, t + self.h, self.offset[j // S, j % S]) for j in range(2 * S)]
+        loads = self.plates.advance(pieces, ahead)
+        self._stage_loads(t, pieces, loads, first)
+        self.delta_prev, self.t_now = delta, t
+
+    def _prescribed(self, k: int, t: float, first: bool) -> PlanarMotion:
+        """Station ``k``'s prescribed motion at its sub-steps of ``[t, t + h]``, continuing the
+        last step's x (equal to ``r alpha`` without deviation)."""
+        m = self.m[k]
+        tau = t + self.h * np.arange(m + 1) / m
+        p = station_motion(self.kin.evaluate(tau), tau, float(self.radius[k]))
+        return p if first else replace(p, x=p.x + (self.x_end[k] - p.x[0]))
+
+    def _ahead(self, k: int, t: float, off: FloatArray) -> FloatArray | None:
+        """The box plate ``k`` stays in after ``t`` (module docstring); None at the run's end."""
+        if self.t_end is not None and t >= self.t_end - 1e-9 * self.h:
+            return None
+        if self.t_end is None or self.t_end - t >= self.kin.period_s:
+            x, y = self._cycle[k].x, self._cycle[k].y
+        else:
+            path = self._fine_motion(k, t, self.t_end)
+            x, y = path.x + (self.x_end[k] - path.x[0]), path.y
+        r = self.reach[k]
+        return np.array(
+            [x.min() + off[0] - r, x.max() + off[0] + r, y.min() + off[1] - r, y.max() + off[1] + r]
+        )
+
+    def _stage_loads(self, t: float, pieces: list[PlanarMotion], loads: list, first: bool) -> None:
+        """The wing loads and powers at the step's three stage times."""
+        S = len(self.stations)
+        at = np.zeros((3, 2 * S, 3))  # stage (t, t + h/2, t + h) x plate x (fx, fy, moment)
+        speed = np.zeros((3, 2 * S, 3))  # the plates' (x_dot, y_dot, theta_dot) there
+        for j, (pc, ld) in enumerate(zip(pieces, loads, strict=True)):
+            f = np.column_stack([ld.force, ld.moment])
+            v = np.column_stack([pc.x_dot, pc.y_dot, pc.theta_dot])
+            m, o = self.m[j % S], 1 if first else 0  # the first piece holds t itself
+            at[0, j] = f[0] if first else self.last[j]
+            speed[0, j] = v[0] if first else self._last_speed[j]
+            mid = (m // 2 - 1 + o, m // 2 - 1 + o) if m % 2 == 0 else (m // 2 - 1 + o, m // 2 + o)
+            at[1, j] = 0.5 * (f[mid[0]] + f[mid[1]]) if mid[0] >= 0 else 0.5 * (at[0, j] + f[mid[1]])
+            speed[1, j] = 0.5 * (v[mid[0]] + v[mid[1]]) if mid[0] >= 0 else 0.5 * (speed[0, j] + v[mid[1]])
+            at[2, j], speed[2, j] = f[-1], v[-1]
+        self.last, self._last_speed = at[2].copy(), speed[2].copy()
+        if first:
+            self.history.append(at[0].copy())
+        self.history.append(at[2].copy())
+        self.stage = {c: self._wing_loads(t + 0.5 * c * self.h, at[c], speed[c]) for c in range(3)}
+        self.t_step = t
+
+    def _wing_loads(self, t: float, f: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``(Q (3, 6), power (2,))`` at ``t`` from every plate's load ``f`` and motion ``v``."""
+        S = len(self.stations)
+        frame = SectionFrame.from_angles(self.kin.evaluate(np.array([t])))
+        e_span, e_stroke, e_up = frame.e_span[0], frame.e_stroke[0], frame.e_up[0]
+        Q, P = np.zeros((3, 6)), np.zeros(2)
+        for side in (0, 1):
+            fs = f[side * S : (side + 1) * S]
+            w = self.width
+            F2, rf, mp = w @ fs[:, :2], (w * self.radius) @ fs[:, :2], w @ fs[:, 2]
+            F = F2[0] * e_stroke + F2[1] * e_up
+            M = np.cross(e_span, rf[0] * e_stroke + rf[1] * e_up) - mp * e_span
+            if side == 1:
+                F, M = S_MIRROR @ F, -(S_MIRROR @ M)
+            Rt = self.motion.at(side, t)[0].T
+            Q[1 + side, :3], Q[1 + side, 3:] = Rt @ F, Rt @ M
+            P[side] = -np.sum(w * np.einsum("kj,kj->k", fs, v[side * S : (side + 1) * S]))
+        return Q, P
+
+    # the LoadModel interface ----------------------------------------------------------------
+    def _lookup(self, t: float) -> tuple[FloatArray, FloatArray]:
+        c = (t - self.t_step) / (0.5 * self.h)
+        j = round(c) if math.isfinite(c) else -1
+        if j not in (0, 1, 2) or abs(c - j) > 1e-9:
+            raise LockstepError(
+                f"full-coupled loads asked at t = {t!r} s; the plates have reached the step from "
+                f"{self.t_step!r} s (stage times t, t + h/2, t + h only)"
+            )
+        return self.stage[j]
+
+    def __call__(self, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> FloatArray:
+        """Loads (3, 6) per body in its axes (force; moment about the wing joint), body 0 none."""
+        return self._lookup(t)[0]
+
+    def power(self, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> FloatArray:
+        """Aerodynamic (circulatory) power (W) of the (right, left) wing, shape (2,)."""
+        return self._lookup(t)[1]
+
+
+def _with_body(
+    p: PlanarMotion, t: float, d: FloatArray, s: FloatArray, off: FloatArray
+) -> tuple[PlanarMotion, FloatArray]:
+    """The prescribed motion ``p`` plus the body's part: velocities ``d + s (tau - t)`` for
+    (x, y, theta) integrated from the offsets ``off``; the offsets at the end."""
+    dt = p.t - t
+    pos = off[None, :] + dt[:, None] * d[None, :] + 0.5 * dt[:, None] ** 2 * s[None, :]
+    vel = d[None, :] + dt[:, None] * s[None, :]
+    moved = PlanarMotion(
+        t=p.t,
+        x=p.x + pos[:, 0],
+        y=p.y + pos[:, 1],
+        theta=p.theta + pos[:, 2],
+        x_dot=p.x_dot + vel[:, 0],
+        y_dot=p.y_dot + vel[:, 1],
+        theta_dot=p.theta_dot + vel[:, 2],
+        x_ddot=p.x_ddot + s[0],
+        y_ddot=p.y_ddot + s[1],
+        theta_ddot=p.theta_ddot + s[2],
+    )
+    return moved, pos[-1].copy()
+
+
+def _drop_first(p: PlanarMotion) -> PlanarMotion:
+    return PlanarMotion(**{k: getattr(p, k)[1:] for k in PlanarMotion.__dataclass_fields__})
