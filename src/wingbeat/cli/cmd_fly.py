@@ -41,6 +41,7 @@ class AeroChoice(str, Enum):
     quasi_steady = "quasi-steady"
     quasi_steady_coupled = "quasi-steady-coupled"
     full = "full"
+    full_coupled = "full-coupled"
     off = "off"
 
 
@@ -49,7 +50,12 @@ class AeroChoice(str, Enum):
 def fly(
     case: str = typer.Argument(..., help="preset name (fruitfly-earth, fruitfly-mars) or a TOML case file"),
     cycles: int = typer.Option(5, "--cycles", help="flapping cycles to fly (range of numerics.cycles)"),
-    aero: AeroChoice = typer.Option(AeroChoice.quasi_steady, "--aero", help="wing loads"),
+    aero: AeroChoice = typer.Option(
+        AeroChoice.quasi_steady,
+        "--aero",
+        help="wing loads: full-coupled steps the full model's vortex plates with the body "
+        "(added inertia in the mass matrix)",
+    ),
     gravity: bool = typer.Option(True, "--gravity/--no-gravity", help="apply the case's gravity"),
     fixed_body: bool = typer.Option(False, "--fixed-body", help="weld the body in place (tethered fly)"),
     added_inertia: bool = typer.Option(
@@ -111,7 +117,7 @@ def fly(
         out if out is not None else default_out(case_label(case), "fly"), owner=owner, overwrite=overwrite
     )
     preflight_fly(c, aero.value, cycles, steps_per_cycle)
-    if aero is AeroChoice.full:
+    if aero in (AeroChoice.full, AeroChoice.full_coupled):
         from wingbeat.progress import compiling_note
 
         compiling_note(lambda text: typer.echo(text, err=True))

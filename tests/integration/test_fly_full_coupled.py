@@ -1,0 +1,105 @@
+"""The full model in lockstep with the multibody equations (``--aero full-coupled``, issue 17 item 4).
+
+(a) body fixed: every station's plate steps through the full model's own section motion, so its
+    loads are those of ``FullModel`` (an independent path: one plate run per station over the
+    whole prescribed motion), and the left wing's plates give the right wing's bits;
+(b) the section motion fed to the plates is the velocity of the wing's points that the
+    multibody solution gives (the wings' twists, solved from the joint constraints);
+(c) loads exist only at the stage times of the step the plates have reached; (d) the CLI.
+Small settings (3 stations, 10 plate steps per chord): the checks are of the coupling, not of
+the model's convergence (docs/full_model.md).
+"""
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from wingbeat.cases import load_case
+from wingbeat.cli import app
+from wingbeat.frames import SectionFrame
+from wingbeat.multibody.fly import S_MIRROR, FreeFlight
+from wingbeat.multibody.flylockstep import LockstepError
+from wingbeat.stations import station_motion
+from wingbeat.strip import FullModel
+
+SMALL = {"span_stations": 3, "min_steps_per_chord": 10.0, "cycles": 1, "average_cycles": 1}
+
+
+def test_fixed_body_plates_are_the_full_models():
+    case = load_case("fruitfly-earth").with_updates(full_model={**SMALL, "merge_tolerance": 0.0})
+    spc = case.numerics.steps_per_cycle
+    fly = FreeFlight(case, aero="full-coupled", fixed_body=True, steps_per_cycle=spc)
+    fly.run(1)
+    got = np.array(fly.loads.history)  # (steps + 1, 2 x stations, (fx, fy, moment))
+    S = len(fly.loads.stations)
+    assert np.array_equal(got[:, :S], got[:, S:])  # the left wing mirrors the right exactly
+    ref = FullModel(case).run(1).full_detail
+    for k, run in enumerate(ref.sections):
+        m = run.substeps
+        assert m == fly.loads.m[k]
+        want = np.column_stack([run.vortex.circulatory_force[::m], run.vortex.circulatory_moment[::m]])
+        diff = np.abs(got[: want.shape[0], k] - want).max(axis=0) / np.abs(want).max(axis=0)
+        assert np.all(diff < 1e-9), (k, diff)  # the two grids' times differ in the last bits
+
+
+def test_section_velocity_is_the_wings_multibody_velocity():
+    case = load_case("fruitfly-earth").with_updates(full_model=SMALL)
+    fly = FreeFlight(case, aero="full-coupled", steps_per_cycle=64)
+    fly.loads.start()
+    # a body moving and turning: an initial impulse with every component
+    x, R, V = fly.initial_state(np.array([2e-9, -1e-9, 3e-9, 1e-13, -2e-13, 1.5e-13]))
+    assert np.linalg.norm(V[0, :3]) > 1e-3 and np.linalg.norm(V[0, 3:]) > 1.0
+    t = 0.0
+    body = fly.loads.body_part(t, V)
+    frame = SectionFrame.from_angles(fly.kin.evaluate(np.array([t])))
+    e_span, e_stroke, e_up = frame.e_span[0], frame.e_stroke[0], frame.e_up[0]
+    Rb = R[0]
+    for side in (0, 1):
+        Rrel = fly.motion.at(side, t)[0]  # wing axes in body axes
+        np.testing.assert_allclose(x[1 + side], x[0] + Rb @ fly.config.joint(side), atol=1e-15)
+        Mside = np.eye(3) if side == 0 else S_MIRROR
+        span_wing = Rrel.T @ (Mside @ e_span)
+        for k, r in enumerate(fly.loads.radius):
+            vw, ww = V[1 + side, :3], V[1 + side, 3:]
+            u = Rb.T @ R[1 + side] @ (vw + np.cross(ww, r * span_wing))  # the point's velocity, body axes
+            w_abs = Rb.T @ R[1 + side] @ ww
+            u, w_abs = (u, w_abs) if side == 0 else (S_MIRROR @ u, -(S_MIRROR @ w_abs))
+            p = station_motion(fly.kin.evaluate(np.array([t])), np.array([t]), r)
+            scale = np.linalg.norm(u)
+            assert abs(p.x_dot[0] + body[side, k, 0] - u @ e_stroke) < 1e-12 * scale
+            assert abs(p.y_dot[0] + body[side, k, 1] - u @ e_up) < 1e-12 * scale
+            assert abs(p.theta_dot[0] + body[side, k, 2] + w_abs @ e_span) < 1e-12 * np.linalg.norm(w_abs)
+
+
+def test_loads_only_at_the_stage_times_reached():
+    case = load_case("fruitfly-earth").with_updates(full_model=SMALL)
+    fly = FreeFlight(case, aero="full-coupled", fixed_body=True, steps_per_cycle=64)
+    x, R, V = fly.initial_state(np.zeros(6))
+    fly.loads.start()
+    with pytest.raises(LockstepError, match="stage times"):
+        fly.loads(0.0, x, R, V)
+    fly.loads.advance(0, 0.0, x, R, V)
+    for c in (0.0, 0.5, 1.0):
+        assert fly.loads(c * fly.h, x, R, V).shape == (3, 6)
+    with pytest.raises(LockstepError, match="stage times"):
+        fly.loads(0.25 * fly.h, x, R, V)
+    with pytest.raises(LockstepError, match="every step in order"):
+        fly.loads.advance(0, 0.0, x, R, V)
+
+
+def test_cli_full_coupled(tmp_path):
+    case = load_case("fruitfly-earth").with_updates(full_model=SMALL)
+    path = tmp_path / "small.toml"
+    path.write_text(case.to_toml())
+    out = tmp_path / "fly"
+    res = CliRunner().invoke(
+        app, ["fly", str(path), "--aero", "full-coupled", "--cycles", "1", "--steps-per-cycle", "50",
+              "--out", str(out), "--no-plots"]
+    )  # fmt: skip
+    assert res.exit_code == 0, res.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["aero"] == "full-coupled" and summary["added_inertia_in_mass_matrix"] is True
+    assert summary["quasi_hover_assumption"] is False
+    assert (out / "trajectory.nc").exists()
