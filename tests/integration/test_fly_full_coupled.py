@@ -18,6 +18,7 @@ from typer.testing import CliRunner
 
 from wingbeat.cases import load_case
 from wingbeat.cli import app
+from wingbeat.errors import InputError
 from wingbeat.frames import SectionFrame
 from wingbeat.multibody.fly import S_MIRROR, FreeFlight
 from wingbeat.multibody.flylockstep import LockstepError
@@ -103,3 +104,27 @@ def test_cli_full_coupled(tmp_path):
     assert summary["aero"] == "full-coupled" and summary["added_inertia_in_mass_matrix"] is True
     assert summary["quasi_hover_assumption"] is False
     assert (out / "trajectory.nc").exists()
+
+
+def test_interrupted_run_continues_with_the_same_bits(tmp_path):
+    case = load_case("fruitfly-earth").with_updates(full_model=SMALL)
+    kw = {"aero": "full-coupled", "steps_per_cycle": 32}
+    whole = FreeFlight(case, **kw).run(2, trim=False)
+
+    class Stop(Exception):
+        pass
+
+    def stop(i, n):
+        if i == 40:  # a run killed in its second wingbeat
+            raise Stop
+
+    ck = tmp_path / "fly.npz"
+    with pytest.raises(Stop):
+        FreeFlight(case, **kw).run(2, progress=stop, trim=False, checkpoint=ck)
+    steps: list[int] = []
+    again = FreeFlight(case, **kw).run(2, lambda i, n: steps.append(i), trim=False, checkpoint=ck)
+    assert steps[0] == 33 and steps[-1] == 64  # it went on from the end of wingbeat 1
+    for name in ("t", "body_position", "body_quaternion", "joint_torque", "power_aero", "power_mech"):
+        assert np.array_equal(getattr(whole, name), getattr(again, name)), name
+    with pytest.raises(InputError, match="different flight"):
+        FreeFlight(case, **kw).run(3, trim=False, checkpoint=ck)

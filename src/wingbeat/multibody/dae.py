@@ -296,8 +296,10 @@ class MultibodySystem:
         h: float,
         n_steps: int,
         record: Record | None = None,
+        first_step: int = 0,
     ) -> tuple[float, FloatArray, FloatArray, FloatArray]:
-        """Integrate with Munthe-Kaas RK4 (thesis 3.4), projecting after every step if asked.
+        """Integrate with Munthe-Kaas RK4 (thesis 3.4), projecting after every step if asked
+        (``first_step``: continue a run at its step ``first_step``, :func:`~.integrator.integrate`).
 
         Parameters
         ----------
@@ -314,4 +316,4 @@ class MultibodySystem:
         t, x, R, V : final state
         """
         post = self.project if self.stabilisation == "projection" else None
-        return integrate(self.accelerations, t0, x0, R0, V0, h, n_steps, post_step=post, record=record)
+        return integrate(self.accelerations, t0, x0, R0, V0, h, n_steps, post, record, first_step)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time as _time
 from collections.abc import Callable
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -20,6 +21,7 @@ from wingbeat.errors import InputError
 from wingbeat.liegroup import SO3, FloatArray
 from wingbeat.multibody.added_inertia import fly_added_mass
 from wingbeat.multibody.dae import MultibodySystem
+from wingbeat.multibody.flycheckpoint import load_checkpoint, save_checkpoint
 from wingbeat.multibody.flygrid import Motion, OffGridError, StageGrid, WingMotion, relative_motion
 from wingbeat.multibody.flyloads import (
     AERO_MODES,
@@ -179,6 +181,7 @@ class FreeFlight:
         progress: Progress | None = None,
         trim: bool = True,
         impulse: Sequence[float] | FloatArray | None = None,
+        checkpoint: str | Path | None = None,
     ) -> FlightResult:
         """Integrate ``cycles`` flapping periods with MK-RK4 and joint projection.
 
@@ -191,6 +194,9 @@ class FreeFlight:
             :meth:`periodic_initial_impulse` (first-order estimate).
         impulse : array_like (6,), optional
             Initial total impulse, overriding both (zero: the fly starts at rest as a whole).
+        checkpoint : path, optional
+            Save the state there after every wingbeat, and continue from it if it exists
+            (:mod:`.flycheckpoint`: the same bits as a run never interrupted).
 
         Returns
         -------
@@ -198,15 +204,26 @@ class FreeFlight:
         """
         if int(cycles) != cycles or cycles < 1:
             raise InputError("cycles", f"must be an integer >= 1, got {cycles}")
-        n = int(cycles) * self.steps_per_cycle
+        n, N = int(cycles) * self.steps_per_cycle, self.steps_per_cycle
         wall = _time.perf_counter()
-        Pi = self.start_impulse(trim, impulse)
+        ck = None if checkpoint is None else Path(checkpoint)
         start = getattr(self.loads, "start", None)
         if start is not None:  # lockstep loads: plates at rest, for a run of n steps
             start(n * self.h)
-        out, record = self.recorder(self.system, self.loads, n, progress)
-        x0, R0, V0 = self.initial_state(Pi)
-        self.system.simulate(0.0, x0, R0, V0, self.h, n, record=record)
+        if ck is not None and ck.exists():
+            i, state, recorded, Pi = load_checkpoint(ck, self, n)
+            out, record = self.recorder(self.system, self.loads, n, progress, recorded)
+        else:
+            Pi = self.start_impulse(trim, impulse)
+            out, record = self.recorder(self.system, self.loads, n, progress)
+            i, state = 0, self.initial_state(Pi)
+            record(0, 0.0, *state)
+        while i < n:
+            k = min(N, n - i)
+            _, *state = self.system.simulate(0.0, *state, self.h, k, record=_after(i, record), first_step=i)
+            i += k
+            if ck is not None:
+                save_checkpoint(ck, self, n, i, tuple(state), out, Pi)
         return self.result(out, cycles, _time.perf_counter() - wall, Pi)
 
     def start_impulse(
@@ -236,11 +253,16 @@ class FreeFlight:
 
     @staticmethod
     def recorder(
-        system: MultibodySystem, loads: LoadModel, n: int, progress: Progress | None = None
+        system: MultibodySystem,
+        loads: LoadModel,
+        n: int,
+        progress: Progress | None = None,
+        out: dict[str, list[object]] | None = None,
     ) -> tuple[dict[str, list[object]], Record]:
-        """``(samples, record)``: the integrator's record callback and the lists it fills."""
+        """``(samples, record)``: the integrator's record callback and the lists it fills
+        (``out``: lists recorded already, continued)."""
         s = system
-        out: dict[str, list[object]] = {k: [] for k in _RECORDED}
+        out = {k: [] for k in _RECORDED} if out is None else out
 
         advance = getattr(loads, "advance", None)  # lockstep loads step their plates here
 
@@ -322,3 +344,13 @@ class FreeFlight:
             info=self._info(cycles, wall, impulse),
             wing_length_m=self.case.morphology.wing_length_m,
         )
+
+
+def _after(first: int, record: Record) -> Record:
+    """``record`` for the steps after ``first`` (a chunk's starting state is recorded already)."""
+
+    def rec(j: int, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> None:
+        if j > first:
+            record(j, t, x, R, V)
+
+    return rec

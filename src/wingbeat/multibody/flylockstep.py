@@ -232,6 +232,38 @@ class LockstepFullLoads:
             P[side] = -np.sum(w * np.einsum("kj,kj->k", fs, v[side * S : (side + 1) * S]))
         return Q, P
 
+    # saved state (wingbeat.multibody.flycheckpoint) -------------------------------------------
+    def state(self) -> dict[str, np.ndarray]:
+        """Everything :meth:`advance` carries from step to step, the plates' wakes included."""
+        assert self.plates is not None
+        d = {f"plates_{k}": v for k, v in self.plates.state().items()}
+        d.update(
+            delta_prev=np.full((2, len(self.stations), 3), np.nan)
+            if self.delta_prev is None
+            else self.delta_prev,
+            offset=self.offset,
+            x_end=self.x_end,
+            last=self.last,
+            last_speed=self._last_speed,
+            history=np.array(self.history),
+            times=np.array([self.t_now, self.t_step]),
+            stage_Q=np.array([self.stage[c][0] for c in range(3)]),
+            stage_P=np.array([self.stage[c][1] for c in range(3)]),
+        )
+        return {k: np.array(v, copy=True) for k, v in d.items()}
+
+    def restore(self, d: dict[str, np.ndarray]) -> None:
+        """Continue from a :meth:`state` (after :meth:`start` for the same run)."""
+        assert self.plates is not None
+        self.plates.restore({k[7:]: v for k, v in d.items() if k.startswith("plates_")})
+        dp = d["delta_prev"]
+        self.delta_prev = None if np.isnan(dp).all() else dp.copy()
+        self.offset, self.x_end, self.last = d["offset"].copy(), d["x_end"].copy(), d["last"].copy()
+        self._last_speed = d["last_speed"].copy()
+        self.history = list(d["history"])
+        self.t_now, self.t_step = float(d["times"][0]), float(d["times"][1])
+        self.stage = {c: (d["stage_Q"][c].copy(), d["stage_P"][c].copy()) for c in range(3)}
+
     # the LoadModel interface ----------------------------------------------------------------
     def _lookup(self, t: float) -> tuple[FloatArray, FloatArray]:
         c = (t - self.t_step) / (0.5 * self.h)

@@ -99,8 +99,9 @@ def integrate(
     n_steps: int,
     post_step: PostStep | None = None,
     record: Record | None = None,
+    first_step: int = 0,
 ) -> tuple[float, FloatArray, FloatArray, FloatArray]:
-    """Run ``n_steps`` MK-RK4 steps from ``(x0, R0, V0)`` at ``t0``.
+    """Run ``n_steps`` MK-RK4 steps from ``(x0, R0, V0)`` at ``t0 + first_step h``.
 
     Parameters
     ----------
@@ -109,7 +110,10 @@ def integrate(
     post_step : callable ``(t, x, R, V) -> (x, R, V)``, optional
         Applied after each step (constraint projection).
     record : callable ``(i, t, x, R, V) -> None``, optional
-        Called with the initial state (i = 0) and after every step.
+        Called with the initial state (i = ``first_step``) and after every step i.
+    first_step : int
+        The index of the starting state: a run continued from step ``i0`` takes the times
+        ``t0 + i h`` of the whole run, bit for bit.
 
     Returns
     -------
@@ -118,10 +122,10 @@ def integrate(
     x = np.array(x0, dtype=float)
     R = np.array(R0, dtype=float)
     V = np.array(V0, dtype=float)
-    t = float(t0)
+    t = float(t0) + first_step * h if first_step else float(t0)
     if record is not None:
-        record(0, t, x, R, V)
-    for i in range(1, n_steps + 1):
+        record(first_step, t, x, R, V)
+    for i in range(first_step + 1, first_step + n_steps + 1):
         x, R, V = mk_rk4_step(f, t, x, R, V, h)
         t = t0 + i * h
         if post_step is not None:

@@ -1,0 +1,75 @@
+"""A flight's saved state at a whole wingbeat, from which :meth:`FreeFlight.run` continues.
+
+``FreeFlight.run(cycles, checkpoint=path)`` writes ``path`` (one ``.npz``, through a temporary
+sibling and a rename: all or nothing) after every wingbeat: the step reached, the multibody
+state there, everything recorded so far, the initial impulse and the load model's own state
+(the lockstep plates' wakes and carries, :meth:`LockstepFullLoads.state`). Run again with the
+same arguments after an interruption, it continues from the last wingbeat saved and gives the
+bits of the run that was never interrupted (test). A checkpoint of another flight (case,
+settings or length) is refused, naming what differs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from wingbeat.errors import InputError
+
+if TYPE_CHECKING:
+    from wingbeat.multibody.fly import FreeFlight
+
+__all__ = ["load_checkpoint", "save_checkpoint"]
+
+_RECORDED = ("t", "x", "R", "V", "tau", "gerr", "paero")
+
+
+def _identity(flight: FreeFlight, n_steps: int) -> dict[str, str]:
+    """What a checkpoint must match to be continued."""
+    case = hashlib.sha256(flight.case.to_toml().encode()).hexdigest()
+    settings = (
+        f"{flight.aero}|{flight.steps_per_cycle}|{flight.fixed_body}|{flight.gravity.tolist()}|"
+        f"{flight.added_inertia}|{flight.coupled_stations}|{flight.R0.tobytes().hex()}"
+    )
+    return {"case": case, "settings": settings, "steps": str(n_steps)}
+
+
+def save_checkpoint(
+    path: Path, flight: FreeFlight, n_steps: int, step: int, state: tuple[Any, ...], out: dict, impulse: Any
+) -> None:
+    """Write the flight's state at ``step`` (of ``n_steps``) to ``path``, all or nothing."""
+    x, R, V = state
+    arrays: dict[str, Any] = {f"id_{k}": np.array(v) for k, v in _identity(flight, n_steps).items()}
+    arrays.update(step=np.array(step), x=x, R=R, V=V, impulse=np.asarray(impulse))
+    arrays.update({f"out_{k}": np.array(out[k]) for k in _RECORDED})
+    loads_state = getattr(flight.loads, "state", None)
+    if loads_state is not None:
+        arrays.update({f"loads_{k}": v for k, v in loads_state().items()})
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp.npz")
+    os.close(fd)
+    try:
+        np.savez(tmp, **arrays)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def load_checkpoint(path: Path, flight: FreeFlight, n_steps: int) -> tuple[int, tuple[Any, ...], dict, Any]:
+    """``(step, (x, R, V), recorded lists, impulse)`` of a checkpoint of this flight; the load
+    model's state is restored into ``flight.loads``."""
+    with np.load(path) as f:
+        d = {k: f[k] for k in f.files}
+    for k, v in _identity(flight, n_steps).items():
+        if f"id_{k}" not in d or str(d[f"id_{k}"]) != v:
+            raise InputError("checkpoint", f"{path} was written by a different flight ({k} differs)")
+    out = {k: list(d[f"out_{k}"]) for k in _RECORDED}
+    restore = getattr(flight.loads, "restore", None)
+    if restore is not None:
+        restore({k[6:]: v for k, v in d.items() if k.startswith("loads_")})
+    return int(d["step"]), (d["x"], d["R"], d["V"]), out, d["impulse"]
