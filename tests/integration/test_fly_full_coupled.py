@@ -128,3 +128,19 @@ def test_interrupted_run_continues_with_the_same_bits(tmp_path):
         assert np.array_equal(getattr(whole, name), getattr(again, name)), name
     with pytest.raises(InputError, match="different flight"):
         FreeFlight(case, **kw).run(3, trim=False, checkpoint=ck)
+
+
+def test_cli_checkpoint_is_refused_when_stale_and_gone_after_the_save(tmp_path):
+    case = load_case("fruitfly-earth").with_updates(full_model=SMALL)
+    path = tmp_path / "small.toml"
+    path.write_text(case.to_toml())
+    out = tmp_path / "fly"
+    out.mkdir()
+    stale = FreeFlight(case, aero="full-coupled", steps_per_cycle=16)
+    stale.run(1, trim=False, checkpoint=out / "fly-checkpoint.npz")  # another flight's state
+    args = ["fly", str(path), "--aero", "full-coupled", "--cycles", "1", "--steps-per-cycle", "32"]
+    res = CliRunner().invoke(app, [*args, "--out", str(out), "--no-plots"])
+    assert res.exit_code != 0 and "different flight" in res.output
+    res = CliRunner().invoke(app, [*args, "--out", str(out), "--no-plots", "--overwrite"])
+    assert res.exit_code == 0, res.output
+    assert (out / "summary.json").exists() and not (out / "fly-checkpoint.npz").exists()

@@ -22,7 +22,7 @@ from wingbeat.cases import case_label, case_owner
 from wingbeat.cli import app, guarded
 from wingbeat.errors import InputError
 from wingbeat.guards import preflight_fly
-from wingbeat.io.outdir import check_out_dir, default_out
+from wingbeat.io.outdir import FLY_CHECKPOINT, check_out_dir, default_out
 from wingbeat.progress import step_callback
 
 if TYPE_CHECKING:
@@ -151,15 +151,30 @@ def fly(
                     steps_per_cycle=steps_per_cycle,
                     added_inertia=added_inertia,
                 )
-                result = sim.run(cycles, progress=tick)
+                result = sim.run(cycles, progress=tick, checkpoint=_checkpoint(out_dir, aero, overwrite))
         finally:
             close()
     figures: Callable[[Path], list[Path]] | None = None
     if plots or animate:
         figures = partial(_figures, result, c, plots, closed, animate)
     paths = result.save(out_dir, figures=figures, owner=owner)  # refuses a diverged flight
+    (out_dir / FLY_CHECKPOINT).unlink(missing_ok=True)  # the run is saved whole: nothing to continue
     _report(c, result, cycles, aero.value, gravity, fixed_body)
     typer.echo(f"wrote {len(paths)} files to {out_dir}/")
+
+
+def _checkpoint(out_dir: Path, aero: AeroChoice, overwrite: bool) -> Path | None:
+    """Where a long (``full-coupled``) flight saves its state every wingbeat, and continues from
+    after an interruption (:mod:`wingbeat.multibody.flycheckpoint`); ``--overwrite`` starts afresh."""
+    if aero is not AeroChoice.full_coupled:
+        return None
+    path = out_dir / FLY_CHECKPOINT
+    if overwrite:
+        path.unlink(missing_ok=True)
+    elif path.exists():
+        typer.echo(f"continuing from {path} (--overwrite starts afresh)", err=True)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    return path
 
 
 def _check_control(

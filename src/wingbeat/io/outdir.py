@@ -55,7 +55,9 @@ LEGACY_RUN_FILES = (
 #: Temporary folders of saves (``.NAME.tmp-PID-...``, ``.NAME.old-PID-...``): never carried over.
 _TEMPORARY = re.compile(r"^\..+\.(tmp|old)-\d+-")
 #: Files that mark a folder as wingbeat output even without the marker.
-_OUTPUT_HINTS = ("summary.json", "study.csv", "optimum.json", MARKER)
+#: The state a long flight saves in its output folder every wingbeat (``wingbeat fly --aero full-coupled``).
+FLY_CHECKPOINT = "fly-checkpoint.npz"
+_OUTPUT_HINTS = ("summary.json", "study.csv", "optimum.json", MARKER, FLY_CHECKPOINT)
 
 
 def slug(name: str) -> str:

@@ -67,7 +67,9 @@ def load_checkpoint(path: Path, flight: FreeFlight, n_steps: int) -> tuple[int, 
         d = {k: f[k] for k in f.files}
     for k, v in _identity(flight, n_steps).items():
         if f"id_{k}" not in d or str(d[f"id_{k}"]) != v:
-            raise InputError("checkpoint", f"{path} was written by a different flight ({k} differs)")
+            raise InputError(
+                "checkpoint", f"{path} was written by a different flight ({k} differs): delete it to start afresh"
+            )
     out = {k: list(d[f"out_{k}"]) for k in _RECORDED}
     restore = getattr(flight.loads, "restore", None)
     if restore is not None:
