@@ -144,3 +144,21 @@ def test_cli_checkpoint_is_refused_when_stale_and_gone_after_the_save(tmp_path):
     res = CliRunner().invoke(app, [*args, "--out", str(out), "--no-plots", "--overwrite"])
     assert res.exit_code == 0, res.output
     assert (out / "summary.json").exists() and not (out / "fly-checkpoint.npz").exists()
+
+
+def test_closed_loop_inputs_reach_the_plates():
+    """A trivial controller commanding a stroke-amplitude asymmetry (right wider, the roll input)
+    with the full-coupled loads: the right wing's plates then carry more lift than the left's
+    (by about the square of the amplitude ratio; here at least 5 %)."""
+    from wingbeat.multibody.closedloop import ClosedLoopFlight
+
+    case = load_case("fruitfly-earth").with_updates(full_model=SMALL)
+    fl = ClosedLoopFlight(case, lambda state: [0.0, 0.2, 0.0, 0.0], steps_per_cycle=32, aero="full-coupled")
+    res = fl.run(2)
+    assert res.control is not None and len(res.info["kicks"]) == 0
+    loads = fl.loads
+    hist = np.array(loads.history)[-32:]  # the second wingbeat: (step, plate, (fx, fy, moment))
+    S = len(loads.stations)
+    right = (hist[:, :S, 1] @ loads.width).mean()  # span integral of the normal force
+    left = (hist[:, S:, 1] @ loads.width).mean()
+    assert right > 1.05 * left > 0, (right, left)

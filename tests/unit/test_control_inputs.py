@@ -73,3 +73,20 @@ def test_schedule_refuses_overlapping_blends_and_kicks_parse():
     for bad in ("pitch:40@cycle3", "twist:4deg@cycle1", "pitch:4deg"):
         with pytest.raises(InputError, match="perturb"):
             parse_kick(bad)
+
+
+def test_angles_between_stages_agree_with_the_stage_lookup():
+    """``angles_over`` (any time, for the full-coupled plates) against ``angles_at`` (stage times,
+    from the tabulated grid): two paths to the same controlled angles."""
+    case = load_case("fruitfly-earth")
+    T = case.kinematics.period_s
+    grid = StageGrid(T, 64)
+    sched = InputSchedule(np.zeros(4))
+    sched.add(0.1 * T, 0.5 * T, np.array([0.1, 0.06, -0.08, -0.05]))
+    m = ControlledMotion(WingMotion.tabulate(case.kinematics, grid), sched)
+    times = 0.5 * grid.h * np.array([0, 7, 13, 30, 41, 64, 101])
+    for side in (0, 1):
+        over = m.angles_over(case.kinematics, side, times)
+        for j, t in enumerate(times):
+            at = m.angles_at(float(t))[side]
+            np.testing.assert_allclose([f[j] for f in over], at, rtol=1e-13, atol=1e-9)

@@ -77,7 +77,9 @@ def fly(
     ),
     overwrite: bool = typer.Option(False, "--overwrite", help="replace another case's results in --out"),
     control: ControlChoice = typer.Option(
-        ControlChoice.none, "--control", help="flight control (needs --aero quasi-steady-coupled)"
+        ControlChoice.none,
+        "--control",
+        help="flight control (needs --aero quasi-steady-coupled or full-coupled; designed on the QS model)",
     ),
     perturb: list[str] = typer.Option(
         [],
@@ -140,7 +142,17 @@ def fly(
             if closed:
                 latency = c.kinematics.period_s if latency_ms is None else latency_ms * 1e-3
                 result = _closed_loop(
-                    c, control.value, kicks, latency, blend, steps_per_cycle, cycles, tick, gains, weighting
+                    c,
+                    control.value,
+                    kicks,
+                    latency,
+                    blend,
+                    steps_per_cycle,
+                    cycles,
+                    tick,
+                    gains,
+                    weighting,
+                    aero.value,
                 )
             else:
                 sim = FreeFlight(
@@ -184,8 +196,10 @@ def _check_control(
     from wingbeat.multibody.closedloop import parse_kick
 
     kicks = [parse_kick(p) for p in perturb]
-    if aero is not AeroChoice.quasi_steady_coupled or fixed_body:
-        raise InputError("--control", "--control and --perturb need --aero quasi-steady-coupled, free body")
+    if aero not in (AeroChoice.quasi_steady_coupled, AeroChoice.full_coupled) or fixed_body:
+        raise InputError(
+            "--control", "--control and --perturb need --aero quasi-steady-coupled or full-coupled, free body"
+        )
     if not 0 < blend <= 1:
         raise InputError("--blend", f"must be in (0, 1] wingbeats, got {blend}")
     if latency_ms is not None and not (np.isfinite(latency_ms) and latency_ms >= 0):
@@ -264,6 +278,7 @@ def _closed_loop(
     tick: Callable[[int, int], object],
     gains: dict[str, float],
     weighting: str,
+    aero: str = "quasi-steady-coupled",
 ) -> FlightResult:
     """Trim and linearise (for pi/lqr), design the controller (PI: :func:`.pidesign.design_pi`,
     then the ``gains`` overrides: the case's ``[control.pi]``, then ``--pi-gains``; inputs limited
@@ -294,7 +309,13 @@ def _closed_loop(
             ctl = PIController(PIGains(**(designed.__dict__ | gains)), lin, limit_rad=limit)
         start = trim.start()
     flight = ClosedLoopFlight(
-        case, ctl, latency_s=latency_s, blend_fraction=blend, kicks=kicks, steps_per_cycle=steps_per_cycle
+        case,
+        ctl,
+        latency_s=latency_s,
+        blend_fraction=blend,
+        kicks=kicks,
+        steps_per_cycle=steps_per_cycle,
+        aero=aero,
     )
     return flight.run(cycles, start=start, progress=tick)
 

@@ -32,6 +32,7 @@ from wingbeat.liegroup import SO3, FloatArray
 from wingbeat.multibody.controlinputs import INPUTS, ControlledMotion, InputSchedule
 from wingbeat.multibody.fly import FreeFlight
 from wingbeat.multibody.flyloads import COUPLED_STATIONS, CoupledQuasiSteadyLoads, WingLoadTable
+from wingbeat.multibody.flylockstep import LockstepFullLoads
 from wingbeat.multibody.flymodel import FlyConfig
 from wingbeat.multibody.flyresult import ControlRecord, FlightResult
 from wingbeat.multibody.flytrim import fly_pose, initial_state
@@ -183,7 +184,7 @@ def _kicked(
 
 
 class ClosedLoopFlight:
-    """Free flight of ``case`` with coupled quasi-steady loads under a per-wingbeat controller.
+    """Free flight of ``case`` with coupled loads (quasi-steady or the full model's) under a per-wingbeat controller.
 
     Parameters
     ----------
@@ -197,6 +198,10 @@ class ClosedLoopFlight:
     kicks : sequence of Kick
     steps_per_cycle, coupled_stations, config, gravity
         As for :class:`~.fly.FreeFlight`.
+    aero : {"quasi-steady-coupled", "full-coupled"}
+        The plant's loads: the coupled quasi-steady loads, or the full model's plates stepped
+        with the body (:mod:`.flylockstep`, the added inertia in the mass matrix). The
+        controllers are designed on the quasi-steady model either way.
     """
 
     def __init__(
@@ -210,14 +215,19 @@ class ClosedLoopFlight:
         coupled_stations: int = COUPLED_STATIONS,
         config: FlyConfig = FlyConfig(),
         gravity: bool = True,
+        aero: str = "quasi-steady-coupled",
     ):
+        if aero not in ("quasi-steady-coupled", "full-coupled"):
+            raise InputError(
+                "aero", f"closed-loop flight needs quasi-steady-coupled or full-coupled, got {aero!r}"
+            )
         if not (latency_s >= 0 and np.isfinite(latency_s)):
             raise InputError("control.latency", f"must be >= 0 s, got {latency_s}")
         if not 0 < blend_fraction <= 1:
             raise InputError("control.blend_fraction", f"must be in (0, 1] wingbeats, got {blend_fraction}")
         self.flight = FreeFlight(
             case,
-            aero="quasi-steady-coupled",
+            aero=aero,
             gravity=gravity,
             steps_per_cycle=steps_per_cycle,
             config=config,
@@ -231,14 +241,18 @@ class ClosedLoopFlight:
 
     def build(
         self, u0: ArrayLike
-    ) -> tuple[InputSchedule, ControlledMotion, CoupledQuasiSteadyLoads, MultibodySystem]:
+    ) -> tuple[InputSchedule, ControlledMotion, CoupledQuasiSteadyLoads | LockstepFullLoads, MultibodySystem]:
         """A fresh schedule (starting at ``u0``), motion, loads and system."""
         f = self.flight
         schedule = InputSchedule(np.asarray(u0, dtype=float))
         motion = ControlledMotion(f.motion, schedule)
         hover = f.loads.hover
         assert isinstance(hover, WingLoadTable)  # the coupled loads always carry the hover table
-        loads = CoupledQuasiSteadyLoads(f.case, motion, f.config, f.coupled_stations, hover)
+        loads: CoupledQuasiSteadyLoads | LockstepFullLoads
+        if f.aero == "full-coupled":
+            loads = LockstepFullLoads(f.case, motion, f.config, hover)
+        else:
+            loads = CoupledQuasiSteadyLoads(f.case, motion, f.config, f.coupled_stations, hover)
         return schedule, motion, loads, f.build_system(motion, loads)
 
     def run(
@@ -259,6 +273,7 @@ class ClosedLoopFlight:
         wall = _time.perf_counter()
         u0 = np.zeros(len(INPUTS)) if start is None else np.asarray(start[1], dtype=float)
         schedule, motion, loads, system = self.build(u0)
+        self.loads = loads  # the last run's load model (the lockstep plates' history)
         N, h = f.steps_per_cycle, f.h
         n = int(cycles) * N
         samples: list[tuple[float, FloatArray, dict[str, float]]] = []
@@ -267,6 +282,9 @@ class ClosedLoopFlight:
             for kick in self.kicks:
                 if kick.cycle == k:
                     st = _kicked(f, system, motion, t, st, kick)
+                    jumped = getattr(loads, "state_jumped", None)
+                    if jumped is not None:
+                        jumped()
             if self.controller is None:
                 return st
             u = np.asarray(self.controller(BodyState.of(k, t, *st)), dtype=float).reshape(len(INPUTS))
@@ -289,6 +307,9 @@ class ClosedLoopFlight:
         else:
             st0 = fly_state(f, system, motion, 0.0, start[0])
             Pi = system.impulse(0.0, *st0)
+        start_plates = getattr(loads, "start", None)
+        if start_plates is not None:  # lockstep loads: plates at rest for a run of n steps
+            start_plates(n * h)
         st0 = sample(0, 0.0, st0)
         out, record = f.recorder(system, loads, n, progress)
         integrate(system.accelerations, 0.0, *st0, h, n, post_step=post, record=record)

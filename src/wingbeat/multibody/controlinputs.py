@@ -46,7 +46,7 @@ from wingbeat.multibody.flygrid import AnglesAt, RelativeMotion, StageGrid, Wing
 from wingbeat.multibody.flymodel import wing_relative_motion
 
 if TYPE_CHECKING:
-    from wingbeat.kinematics import WingAngles
+    from wingbeat.kinematics import Kinematics, WingAngles
 
 __all__ = ["INPUTS", "ControlledMotion", "InputSchedule", "smoothstep"]
 
@@ -149,6 +149,19 @@ class ControlledMotion:
         """The (right, left) wing's controlled angles and rates at stage time ``t``."""
         c = self._controlled(t)
         return self.nominal.angles_at(t) if c is None else c[1]
+
+    def angles_over(self, kinematics: Kinematics, side: int, t: FloatArray) -> WingAngles:
+        """Wing ``side``'s controlled angles and rates at any times ``t`` (not only stage times):
+        the nominal angles from ``kinematics`` (the case's, whose angles the stage grid holds),
+        the inputs from the schedule (the plates of ``--aero full-coupled`` step between stages)."""
+        from wingbeat.kinematics import WingAngles
+
+        a0 = kinematics.evaluate(t)
+        values = [self.schedule.value(float(ti)) for ti in t]
+        u, du, ddu = (np.array([v[j] for v in values]).T for j in range(3))
+        if not (u.any() or du.any() or ddu.any()):
+            return a0
+        return WingAngles(*self._side(tuple(a0), 1.0 if side == 0 else -1.0, u, du, ddu))
 
     def inputs(self, t: float) -> FloatArray:
         """The inputs (rad) at time ``t``."""

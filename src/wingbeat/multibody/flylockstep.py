@@ -41,12 +41,13 @@ import numpy as np
 from wingbeat.frames import SectionFrame
 from wingbeat.liegroup import FloatArray
 from wingbeat.motion import PlanarMotion
-from wingbeat.multibody.flygrid import StageGrid, WingMotion
+from wingbeat.multibody.flygrid import Motion, StageGrid
 from wingbeat.multibody.flymodel import S_MIRROR, FlyConfig
 from wingbeat.stations import station_motion, stations, substeps
 
 if TYPE_CHECKING:
     from wingbeat.case import Case
+    from wingbeat.kinematics import WingAngles
     from wingbeat.multibody.flyloads import WingLoadTable
     from wingbeat.vortex.stepped import SteppedPlates
 
@@ -63,8 +64,10 @@ class LockstepFullLoads:
     Parameters
     ----------
     case : wingbeat.case.Case
-    motion : WingMotion
-        The wings' prescribed motion on the stage grid (to turn loads into wing axes).
+    motion : WingMotion or ControlledMotion
+        The wings' motion relative to the body on the stage grid (to turn loads into wing
+        axes); a :class:`~.controlinputs.ControlledMotion` also gives the controlled angles
+        between the stages (``angles_over``), and its inputs grow the far-wake boxes.
     config : FlyConfig
     hover : WingLoadTable
         Quasi-steady hover loads without their added-mass term, for the initial-impulse estimate.
@@ -72,7 +75,7 @@ class LockstepFullLoads:
 
     quasi_hover = False
 
-    def __init__(self, case: Case, motion: WingMotion, config: FlyConfig, hover: WingLoadTable):
+    def __init__(self, case: Case, motion: Motion, config: FlyConfig, hover: WingLoadTable):
         fm = case.full_model
         self.case, self.motion, self.hover = case, motion, hover
         self.kin = case.kinematics
@@ -124,7 +127,8 @@ class LockstepFullLoads:
         self.t_now = math.nan
         self.delta_prev: FloatArray | None = None
         self.offset = np.zeros((2, S, 3))  # body-made displacement of each section (x, y, theta)
-        self.x_end = np.zeros(S)  # prescribed x at the step's end (continued when there is deviation)
+        self.x_end = np.zeros((2, S))  # prescribed x at the step's end (continued when there is deviation)
+        self.margin = 0.0  # the largest stroke change the control inputs made so far (rad)
         self.last = np.zeros((2 * S, 3))  # (fx, fy, moment) of each plate at t_i
         self._last_speed = np.zeros((2 * S, 3))  # its (x_dot, y_dot, theta_dot) there
         self.history: list[FloatArray] = []  # (fx, fy, moment) of every plate at every step time
@@ -132,13 +136,23 @@ class LockstepFullLoads:
         self.stage: dict[int, tuple[FloatArray, FloatArray]] = {}
 
     # one step -----------------------------------------------------------------------------------
+    def angles(self, side: int, t: FloatArray) -> WingAngles:
+        """Wing ``side``'s angles relative to the body at times ``t`` (the left's as the right
+        wing of the mirrored motion): the case's, or those of the control inputs."""
+        over = getattr(self.motion, "angles_over", None)
+        return self.kin.evaluate(t) if over is None else over(self.kin, side, t)
+
+    def frame(self, side: int, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(e_span, e_stroke, e_up)`` of wing ``side``'s sections at ``t`` (body axes, mirrored)."""
+        f = SectionFrame.from_angles(self.angles(side, np.array([t])))
+        return f.e_span[0], f.e_stroke[0], f.e_up[0]
+
     def body_part(self, t: float, V: FloatArray) -> FloatArray:
         """(2, S, 3): the body's part of each section's (x_dot, y_dot, theta_dot) at ``t``."""
-        frame = SectionFrame.from_angles(self.kin.evaluate(np.array([t])))
-        e_span, e_stroke, e_up = frame.e_span[0], frame.e_stroke[0], frame.e_up[0]
         v0, w = V[0, :3], V[0, 3:]
         out = np.zeros((2, len(self.stations), 3))
         for side in (0, 1):
+            e_span, e_stroke, e_up = self.frame(side, t)
             v_root = v0 + np.cross(w, self.joints[side])
             vr, wr = (v_root, w) if side == 0 else (S_MIRROR @ v_root, -(S_MIRROR @ w))
             u = vr[None, :] + self.radius[:, None] * np.cross(wr, e_span)[None, :]
@@ -155,38 +169,48 @@ class LockstepFullLoads:
         delta = self.body_part(t, V)
         slope = np.zeros_like(delta) if self.delta_prev is None else (delta - self.delta_prev) / self.h
         S = len(self.stations)
-        pieces: list[PlanarMotion] = [None] * (2 * S)  # type: ignore[list-item]
-        for k in range(S):
-            p = self._prescribed(k, t, first)
-            self.x_end[k] = p.x[-1]
-            for side in (0, 1):
+        self._track_inputs(t)
+        pieces: list[PlanarMotion] = []
+        for side in (0, 1):
+            for k in range(S):
+                p = self._prescribed(side, k, t, first)
+                self.x_end[side, k] = p.x[-1]
                 piece, self.offset[side, k] = _with_body(
                     p, t, delta[side, k], slope[side, k], self.offset[side, k]
                 )
-                pieces[side * S + k] = piece if first else _drop_first(piece)
-        ahead = [self._ahead(j % S, t + self.h, self.offset[j // S, j % S]) for j in range(2 * S)]
+                pieces.append(piece if first else _drop_first(piece))
+        ahead = [self._ahead(j // S, j % S, t + self.h, self.offset[j // S, j % S]) for j in range(2 * S)]
         loads = self.plates.advance(pieces, ahead)
         self._stage_loads(t, pieces, loads, first)
         self.delta_prev, self.t_now = delta, t
 
-    def _prescribed(self, k: int, t: float, first: bool) -> PlanarMotion:
+    def _prescribed(self, side: int, k: int, t: float, first: bool) -> PlanarMotion:
         """Station ``k``'s prescribed motion at its sub-steps of ``[t, t + h]``, continuing the
         last step's x (equal to ``r alpha`` without deviation)."""
         m = self.m[k]
         tau = t + self.h * np.arange(m + 1) / m
-        p = station_motion(self.kin.evaluate(tau), tau, float(self.radius[k]))
-        return p if first else replace(p, x=p.x + (self.x_end[k] - p.x[0]))
+        p = station_motion(self.angles(side, tau), tau, float(self.radius[k]))
+        return p if first else replace(p, x=p.x + (self.x_end[side, k] - p.x[0]))
 
-    def _ahead(self, k: int, t: float, off: FloatArray) -> FloatArray | None:
-        """The box plate ``k`` stays in after ``t`` (module docstring); None at the run's end."""
+    def _track_inputs(self, t: float) -> None:
+        """The largest change of the stroke angle's range the control inputs made (rad), now and
+        at the step's end: stroke offset + amplitude change + half the asymmetry."""
+        inputs = getattr(self.motion, "inputs", None)
+        if inputs is not None:
+            for u in (inputs(t), inputs(t + self.h)):
+                self.margin = max(self.margin, abs(u[0]) + abs(u[3]) + 0.5 * abs(u[1]))
+
+    def _ahead(self, side: int, k: int, t: float, off: FloatArray) -> FloatArray | None:
+        """The box plate ``k`` of wing ``side`` stays in after ``t`` (module docstring), grown by
+        the control inputs' largest stroke change so far; None at the run's end."""
         if self.t_end is not None and t >= self.t_end - 1e-9 * self.h:
             return None
         if self.t_end is None or self.t_end - t >= self.kin.period_s:
             x, y = self._cycle[k].x, self._cycle[k].y
         else:
             path = self._fine_motion(k, t, self.t_end)
-            x, y = path.x + (self.x_end[k] - path.x[0]), path.y
-        r = self.reach[k]
+            x, y = path.x + (self.x_end[side, k] - path.x[0]), path.y
+        r = self.reach[k] + self.margin * float(self.radius[k])
         return np.array(
             [x.min() + off[0] - r, x.max() + off[0] + r, y.min() + off[1] - r, y.max() + off[1] + r]
         )
@@ -216,10 +240,9 @@ class LockstepFullLoads:
     def _wing_loads(self, t: float, f: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         """``(Q (3, 6), power (2,))`` at ``t`` from every plate's load ``f`` and motion ``v``."""
         S = len(self.stations)
-        frame = SectionFrame.from_angles(self.kin.evaluate(np.array([t])))
-        e_span, e_stroke, e_up = frame.e_span[0], frame.e_stroke[0], frame.e_up[0]
         Q, P = np.zeros((3, 6)), np.zeros(2)
         for side in (0, 1):
+            e_span, e_stroke, e_up = self.frame(side, t)
             fs = f[side * S : (side + 1) * S]
             w = self.width
             F2, rf, mp = w @ fs[:, :2], (w * self.radius) @ fs[:, :2], w @ fs[:, 2]
@@ -231,6 +254,10 @@ class LockstepFullLoads:
             Q[1 + side, :3], Q[1 + side, 3:] = Rt @ F, Rt @ M
             P[side] = -np.sum(w * np.einsum("kj,kj->k", fs, v[side * S : (side + 1) * S]))
         return Q, P
+
+    def state_jumped(self) -> None:
+        """The state was changed between steps (a kick): do not extrapolate across the jump."""
+        self.delta_prev = None
 
     # saved state (wingbeat.multibody.flycheckpoint) -------------------------------------------
     def state(self) -> dict[str, np.ndarray]:
@@ -246,7 +273,7 @@ class LockstepFullLoads:
             last=self.last,
             last_speed=self._last_speed,
             history=np.array(self.history),
-            times=np.array([self.t_now, self.t_step]),
+            times=np.array([self.t_now, self.t_step, self.margin]),
             stage_Q=np.array([self.stage[c][0] for c in range(3)]),
             stage_P=np.array([self.stage[c][1] for c in range(3)]),
         )
@@ -261,7 +288,7 @@ class LockstepFullLoads:
         self.offset, self.x_end, self.last = d["offset"].copy(), d["x_end"].copy(), d["last"].copy()
         self._last_speed = d["last_speed"].copy()
         self.history = list(d["history"])
-        self.t_now, self.t_step = float(d["times"][0]), float(d["times"][1])
+        self.t_now, self.t_step, self.margin = (float(v) for v in d["times"])
         self.stage = {c: (d["stage_Q"][c].copy(), d["stage_P"][c].copy()) for c in range(3)}
 
     # the LoadModel interface ----------------------------------------------------------------
