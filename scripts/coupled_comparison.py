@@ -1,6 +1,6 @@
 """What coupling the full model to the body changes (issue 17 item 5), plain script:
 
-    python scripts/coupled_comparison.py CASE [--cycles 20] [--steps 200] [--out DIR]
+    python scripts/coupled_comparison.py CASE [--cycles 20] [--steps 200] [--out DIR] [--only AERO]
 
 Flies CASE (gravity, trimmed start, ``--steps`` integrator steps per cycle) with the tabulated
 full model (``--aero full``: quasi-hover, the BEM added inertia in its loads), the full model in
@@ -53,11 +53,14 @@ def main() -> None:
     ap.add_argument("--cycles", type=int, default=20)
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--out", type=Path, default=Path("coupled_comparison"))
+    ap.add_argument("--only", choices=[r[0] for r in RUNS], help="one of the runs")
     a = ap.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)
     case = wb.load_case(a.case)
     print(f"{case.name}, {a.cycles} cycles, {a.steps} steps per cycle, gravity, trimmed start")
     for aero, ai in RUNS:
+        if a.only is not None and aero != a.only:
+            continue
         path = a.out / f"{aero}.json"
         if not path.exists():
             t0 = time.perf_counter()
