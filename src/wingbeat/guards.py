@@ -320,7 +320,13 @@ def preflight_fly(case, aero: str, cycles: int, steps_per_cycle: int) -> Estimat
     physical_checks(case)
     mass_properties_checks(case)
     n = cycles * steps_per_cycle
-    per_step = {"quasi-steady": 2e-3, "quasi-steady-coupled": 4e-3, "full": 2e-3, "full-coupled": 2e-2, "off": 1.5e-3}
+    per_step = {
+        "quasi-steady": 2e-3,
+        "quasi-steady-coupled": 4e-3,
+        "full": 2e-3,
+        "full-coupled": 2e-2,
+        "off": 1.5e-3,
+    }
     est = Estimate(1.0 + per_step[aero] * n, 2e8 + 4e3 * n, f"free flight: {n} integrator steps")
     if aero == "full":
         est = est + full_model_work(case, case.full_model.cycles)

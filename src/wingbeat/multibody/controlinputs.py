@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import bisect
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -161,7 +161,8 @@ class ControlledMotion:
         u, du, ddu = (np.array([v[j] for v in values]).T for j in range(3))
         if not (u.any() or du.any() or ddu.any()):
             return a0
-        return WingAngles(*self._side(tuple(a0), 1.0 if side == 0 else -1.0, u, du, ddu))
+        sign = 1.0 if side == 0 else -1.0
+        return WingAngles(*cast(Any, self._side(cast(Any, tuple(a0)), sign, u, du, ddu)))
 
     def inputs(self, t: float) -> FloatArray:
         """The inputs (rad) at time ``t``."""

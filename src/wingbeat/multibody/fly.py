@@ -220,10 +220,12 @@ class FreeFlight:
             record(0, 0.0, *state)
         while i < n:
             k = min(N, n - i)
-            _, *state = self.system.simulate(0.0, *state, self.h, k, record=_after(i, record), first_step=i)
+            x, R, V = state
+            _, x, R, V = self.system.simulate(0.0, x, R, V, self.h, k, record=_after(i, record), first_step=i)
+            state = (x, R, V)
             i += k
             if ck is not None:
-                save_checkpoint(ck, self, n, i, tuple(state), out, Pi)
+                save_checkpoint(ck, self, n, i, state, out, Pi)
         return self.result(out, cycles, _time.perf_counter() - wall, Pi)
 
     def start_impulse(

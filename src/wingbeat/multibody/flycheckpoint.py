@@ -40,7 +40,13 @@ def _identity(flight: FreeFlight, n_steps: int) -> dict[str, str]:
 
 
 def save_checkpoint(
-    path: Path, flight: FreeFlight, n_steps: int, step: int, state: tuple[Any, ...], out: dict, impulse: Any
+    path: Path,
+    flight: FreeFlight,
+    n_steps: int,
+    step: int,
+    state: tuple[Any, ...],
+    out: dict[str, list[Any]],
+    impulse: Any,
 ) -> None:
     """Write the flight's state at ``step`` (of ``n_steps``) to ``path``, all or nothing."""
     x, R, V = state
@@ -60,7 +66,9 @@ def save_checkpoint(
         raise
 
 
-def load_checkpoint(path: Path, flight: FreeFlight, n_steps: int) -> tuple[int, tuple[Any, ...], dict, Any]:
+def load_checkpoint(
+    path: Path, flight: FreeFlight, n_steps: int
+) -> tuple[int, tuple[Any, ...], dict[str, list[Any]], Any]:
     """``(step, (x, R, V), recorded lists, impulse)`` of a checkpoint of this flight; the load
     model's state is restored into ``flight.loads``."""
     with np.load(path) as f:
@@ -68,7 +76,8 @@ def load_checkpoint(path: Path, flight: FreeFlight, n_steps: int) -> tuple[int, 
     for k, v in _identity(flight, n_steps).items():
         if f"id_{k}" not in d or str(d[f"id_{k}"]) != v:
             raise InputError(
-                "checkpoint", f"{path} was written by a different flight ({k} differs): delete it to start afresh"
+                "checkpoint",
+                f"{path} was written by a different flight ({k} differs): delete it to start afresh",
             )
     out = {k: list(d[f"out_{k}"]) for k in _RECORDED}
     restore = getattr(flight.loads, "restore", None)

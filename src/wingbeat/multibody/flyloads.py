@@ -318,7 +318,9 @@ def load_model(
         from wingbeat.multibody.flylockstep import LockstepFullLoads
 
         if not added_inertia:
-            raise InputError("added_inertia", "aero 'full-coupled' needs the added inertia in the mass matrix")
+            raise InputError(
+                "added_inertia", "aero 'full-coupled' needs the added inertia in the mass matrix"
+            )
         return LockstepFullLoads(case, motion, config, hover)
     if aero == "quasi-steady":
         return TabulatedLoads(hover, motion)

@@ -49,7 +49,7 @@ if TYPE_CHECKING:
     from wingbeat.case import Case
     from wingbeat.kinematics import WingAngles
     from wingbeat.multibody.flyloads import WingLoadTable
-    from wingbeat.vortex.stepped import SteppedPlates
+    from wingbeat.vortex.stepped import PieceLoads, SteppedPlates
 
 __all__ = ["LockstepError", "LockstepFullLoads"]
 
@@ -77,7 +77,8 @@ class LockstepFullLoads:
 
     def __init__(self, case: Case, motion: Motion, config: FlyConfig, hover: WingLoadTable):
         fm = case.full_model
-        self.case, self.motion, self.hover = case, motion, hover
+        self.case, self.motion = case, motion
+        self.hover: WingLoadTable | None = hover
         self.kin = case.kinematics
         self.grid: StageGrid = motion.grid
         self.h = self.grid.h
@@ -86,7 +87,7 @@ class LockstepFullLoads:
         self.width = np.array([st.width_m for st in self.stations])
         self.radius = np.array([st.radius_m for st in self.stations])
         pivot = case.morphology.pivot_fraction
-        t = np.arange(self.grid.steps_per_cycle + 1) * self.h
+        t: FloatArray = np.arange(self.grid.steps_per_cycle + 1, dtype=float) * self.h
         one = [station_motion(self.kin.evaluate(t), t, st.radius_m) for st in self.stations]
         self.m = [
             substeps(mo, st.chord_m, pivot, fm.min_steps_per_chord) for mo, st in zip(one, self.stations)
@@ -215,7 +216,9 @@ class LockstepFullLoads:
             [x.min() + off[0] - r, x.max() + off[0] + r, y.min() + off[1] - r, y.max() + off[1] + r]
         )
 
-    def _stage_loads(self, t: float, pieces: list[PlanarMotion], loads: list, first: bool) -> None:
+    def _stage_loads(
+        self, t: float, pieces: list[PlanarMotion], loads: list[PieceLoads], first: bool
+    ) -> None:
         """The wing loads and powers at the step's three stage times."""
         S = len(self.stations)
         at = np.zeros((3, 2 * S, 3))  # stage (t, t + h/2, t + h) x plate x (fx, fy, moment)

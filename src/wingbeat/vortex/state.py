@@ -49,14 +49,14 @@ class Outputs(NamedTuple):
 class Carry(NamedTuple):
     """What one plate step hands the next, so that a run can stop and go on where it stopped.
 
-    ``count`` = (steps done, wake size, index of the last trailing-edge vortex shed, of the
+    ``counters`` = (steps done, wake size, index of the last trailing-edge vortex shed, of the
     last leading-edge vortex; -1: none); ``last`` = (t, pivot x, pivot y, dt) of the last step
     done; ``edges`` = its leading- and trailing-edge positions (x, y, x, y); ``bound`` (4, N_v)
     its bound vortices' x, y and circulations and the elements' circulation integrals (the
     unsteady-Bernoulli term). A fresh carry is the plate at rest before its first step.
     """
 
-    count: np.ndarray
+    counters: np.ndarray
     last: np.ndarray
     edges: np.ndarray
     bound: np.ndarray

@@ -75,12 +75,12 @@ class SteppedPlates:
     @property
     def n_wake(self) -> list[int]:
         """The free vortices of each plate now."""
-        return [int(c.count[1]) for c in self.carries]
+        return [int(c.counters[1]) for c in self.carries]
 
     @property
     def steps_done(self) -> list[int]:
         """The plate steps each plate has taken."""
-        return [int(c.count[0]) for c in self.carries]
+        return [int(c.counters[0]) for c in self.carries]
 
     def advance(self, motions: Sequence[PlanarMotion], ahead: Sequence[Arr | None]) -> list[PieceLoads]:
         """Step every plate through its next piece ``motions[k]`` (every sample a step; the first
@@ -94,7 +94,7 @@ class SteppedPlates:
 
     def _job(self, k: int, motion: PlanarMotion, ahead: Arr | None) -> PlateJob:
         """Plate ``k``'s kernel arguments for ``motion``, on its own wake and carry."""
-        if self.carries[k].count[0] == 0 and motion.n_steps < 2:
+        if self.carries[k].counters[0] == 0 and motion.n_steps < 2:
             raise ValueError("SteppedPlates.advance: the first piece needs two samples at least")
         self._reserve(k, 2 * motion.n_steps)
         job = self.plates[k].prepare(motion)
@@ -110,7 +110,7 @@ class SteppedPlates:
 
     def _reserve(self, k: int, more: int) -> None:
         """Grow plate ``k``'s wake buffers (doubling) so that ``more`` vortices fit."""
-        wake, nw = self.wakes[k], int(self.carries[k].count[1])
+        wake, nw = self.wakes[k], int(self.carries[k].counters[1])
         if nw + more <= wake.x.size:
             return
         bigger = allocate_wake(max(2 * wake.x.size, nw + more))
@@ -137,7 +137,7 @@ class SteppedPlates:
         """Every plate's wake (its first ``n`` vortices, velocities included) and carry."""
         d: dict[str, np.ndarray] = {}
         for k, (wake, carry) in enumerate(zip(self.wakes, self.carries, strict=True)):
-            nw = int(carry.count[1])
+            nw = int(carry.counters[1])
             for name, arr in zip(Wake._fields, wake, strict=True):
                 d[f"plate{k}_wake_{name}"] = arr[:nw].copy()
             for name, arr in zip(Carry._fields, carry, strict=True):
@@ -152,7 +152,7 @@ class SteppedPlates:
                 raise ValueError(
                     f"SteppedPlates.restore: plate {k} has {p.n_elements} elements, the state not"
                 )
-            nw = int(carry.count[1])
+            nw = int(carry.counters[1])
             wake = allocate_wake(max(1024, 2 * nw))
             for name, arr in zip(Wake._fields, wake, strict=True):
                 arr[:nw] = d[f"plate{k}_wake_{name}"]

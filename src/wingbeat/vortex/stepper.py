@@ -203,7 +203,7 @@ def run_plate(
     # the state carried from step to step lives in ``carry`` (views written in place)
     bxp, byp, gb_prev, q_prev = carry.bound[0], carry.bound[1], carry.bound[2], carry.bound[3]
     le_p, te_p = carry.edges[0:2], carry.edges[2:4]
-    step0, nw, last_te, last_le = carry.count[0], carry.count[1], carry.count[2], carry.count[3]
+    step0, nw, last_te, last_le = carry.counters[0], carry.counters[1], carry.counters[2], carry.counters[3]
     t_last, x_last, y_last, dt_prev = carry.last[0], carry.last[1], carry.last[2], carry.last[3]
     gb, zt, zl, r0 = np.zeros(nv), np.empty(nv), np.empty(nv), np.empty(nv)
     q_now = np.empty(nv)
@@ -345,6 +345,11 @@ def run_plate(
             wake.uy,
             s.parallel_min,
         )
-    carry.count[0], carry.count[1], carry.count[2], carry.count[3] = step0 + n, nw, last_te, last_le
+    carry.counters[0], carry.counters[1], carry.counters[2], carry.counters[3] = (
+        step0 + n,
+        nw,
+        last_te,
+        last_le,
+    )
     carry.last[0], carry.last[1], carry.last[2], carry.last[3] = t_last, x_last, y_last, dt_prev
-    return nw
+    return int(nw)
