@@ -55,6 +55,12 @@ def bench_long_runs(name: str, cycles: tuple[int, ...]) -> None:
             f"    {n:4d} cycles: {ms:9.1f} ms per wingbeat   largest station wake {nw:6d}   "
             f"vs target {ms / TARGET_MS_PER_WINGBEAT:7.1f}x"
         )
+    runs = sorted(costs)
+    for a, b in zip(runs, runs[1:]):  # the cost of the wingbeats a+1..b alone: does it still grow?
+        marginal = (costs[b] * b - costs[a] * a) / (b - a)
+        print(
+            f"    wingbeats {a + 1}-{b}: {marginal:9.1f} ms per wingbeat (from the difference of the two runs)"
+        )
     longest = max(costs)
     if 3 in costs and longest > 3:
         print(
@@ -120,13 +126,23 @@ def bench_qs(n: int = 2000) -> None:
 
 
 def main() -> None:
-    """``--quick``: 1, 3 and 10 cycles; ``--earth``: the Earth preset only."""
+    """``--quick``: 1, 2, 3 and 10 cycles; ``--upto N``: the cycle counts up to N; ``--earth`` /
+    ``--mars``: that preset only; ``--long-only``: skip (c) and (d); ``--short-only``: only (c), (d)."""
     quick = "--quick" in sys.argv
     warm_up()
-    bench_qs()
-    bench_section()
+    if "--long-only" not in sys.argv:
+        bench_qs()
+        bench_section()
+    if "--short-only" in sys.argv:
+        return
     cycles = (1, 2, 3, 10) if quick else (1, 2, 3, 10, 30, 100)
-    for name in ("fruitfly-earth",) if "--earth" in sys.argv else ("fruitfly-earth", "fruitfly-mars"):
+    if "--upto" in sys.argv:
+        upto = int(sys.argv[sys.argv.index("--upto") + 1])
+        cycles = tuple(c for c in cycles if c <= upto)
+    names = [
+        n for n, flag in (("fruitfly-earth", "--earth"), ("fruitfly-mars", "--mars")) if flag in sys.argv
+    ]
+    for name in names or ("fruitfly-earth", "fruitfly-mars"):
         bench_long_runs(name, cycles)
 
 
