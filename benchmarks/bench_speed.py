@@ -19,6 +19,7 @@ All timings are after compilation; the machine is shared, so read the ratios.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import os
 import sys
 import time
@@ -56,7 +57,7 @@ def bench_long_runs(name: str, cycles: tuple[int, ...]) -> None:
             f"vs target {ms / TARGET_MS_PER_WINGBEAT:7.1f}x"
         )
     runs = sorted(costs)
-    for a, b in zip(runs, runs[1:]):  # the cost of the wingbeats a+1..b alone: does it still grow?
+    for a, b in itertools.pairwise(runs):  # the cost of the wingbeats a+1..b alone: does it still grow?
         marginal = (costs[b] * b - costs[a] * a) / (b - a)
         print(
             f"    wingbeats {a + 1}-{b}: {marginal:9.1f} ms per wingbeat (from the difference of the two runs)"
