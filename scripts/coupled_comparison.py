@@ -44,6 +44,12 @@ def figures(result, spc: int) -> dict:
         "p_positive_W": s["mean_positive_power_W"],
         "peak_torque_N_m": float(np.linalg.norm(result.joint_torque[last, 0], axis=-1).max()),
         "wall_s": s["wall_time_s"],
+        "pitch_at_wingbeats_deg": np.degrees(result.body_rpy[::spc, 1]).round(3).tolist(),
+        "z_at_wingbeats_mm": (1e3 * result.body_position[::spc, 2]).round(4).tolist(),
+        "p_mech_per_wingbeat_W": [
+            float(result.power_mech[k * spc : (k + 1) * spc].sum(1).mean())
+            for k in range(len(result.t) // spc)
+        ],
     }
 
 
