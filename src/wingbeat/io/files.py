@@ -64,18 +64,29 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
     return path
 
 
-def save_figure_atomic(fig, path: str | Path, **kwargs) -> Path:
-    """``fig.savefig`` through a temporary sibling and a rename (a killed save leaves no half PNG)."""
+def write_via_temporary(path: str | Path, write, suffix: str | None = None) -> Path:
+    """``write(tmp)`` into a temporary sibling of ``path`` (named ``...suffix``, default the
+    path's own), then rename it over ``path``; nothing is left behind if ``write`` fails."""
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=suffix or path.suffix)
     os.close(fd)
     try:
-        fig.savefig(tmp, **kwargs)
+        write(tmp)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def save_figure_atomic(fig, path: str | Path, **kwargs) -> Path:
+    """``fig.savefig`` through a temporary sibling and a rename (a killed save leaves no half PNG)."""
+    return write_via_temporary(path, lambda tmp: fig.savefig(tmp, **kwargs))
+
+
+def save_npz_atomic(path: str | Path, arrays: dict) -> Path:
+    """``numpy.savez`` of ``arrays`` through a temporary sibling and a rename."""
+    return write_via_temporary(path, lambda tmp: np.savez(tmp, **arrays), suffix=".tmp.npz")
 
 
 def write_parquet_atomic(frame, path: str | Path) -> Path:
@@ -89,13 +100,8 @@ def write_parquet_atomic(frame, path: str | Path) -> Path:
         raise InputError(
             str(path), "writing Parquet needs pyarrow: pip install 'wingbeat[cluster]'"
         ) from None
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".parquet.tmp")
-    os.close(fd)
-    try:
-        pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_via_temporary(
+        path,
+        lambda tmp: pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), tmp),
+        ".parquet.tmp",
+    )

@@ -12,14 +12,13 @@ settings or length) is refused, naming what differs.
 from __future__ import annotations
 
 import hashlib
-import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from wingbeat.errors import InputError
+from wingbeat.io.files import save_npz_atomic
 
 if TYPE_CHECKING:
     from wingbeat.multibody.fly import FreeFlight
@@ -56,14 +55,7 @@ def save_checkpoint(
     loads_state = getattr(flight.loads, "state", None)
     if loads_state is not None:
         arrays.update({f"loads_{k}": v for k, v in loads_state().items()})
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp.npz")
-    os.close(fd)
-    try:
-        np.savez(tmp, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    save_npz_atomic(path, arrays)
 
 
 def load_checkpoint(
