@@ -226,13 +226,12 @@ class LockstepFullLoads:
         for j, (pc, ld) in enumerate(zip(pieces, loads, strict=True)):
             f = np.column_stack([ld.force, ld.moment])
             v = np.column_stack([pc.x_dot, pc.y_dot, pc.theta_dot])
-            m, o = self.m[j % S], 1 if first else 0  # the first piece holds t itself
-            at[0, j] = f[0] if first else self.last[j]
-            speed[0, j] = v[0] if first else self._last_speed[j]
-            mid = (m // 2 - 1 + o, m // 2 - 1 + o) if m % 2 == 0 else (m // 2 - 1 + o, m // 2 + o)
-            at[1, j] = 0.5 * (f[mid[0]] + f[mid[1]]) if mid[0] >= 0 else 0.5 * (at[0, j] + f[mid[1]])
-            speed[1, j] = 0.5 * (v[mid[0]] + v[mid[1]]) if mid[0] >= 0 else 0.5 * (speed[0, j] + v[mid[1]])
-            at[2, j], speed[2, j] = f[-1], v[-1]
+            if not first:  # a later piece starts after t: the last step's end goes in front
+                f, v = np.vstack([self.last[j], f]), np.vstack([self._last_speed[j], v])
+            m = self.m[j % S]
+            lo, hi = m // 2, (m + 1) // 2  # the sample at t + h/2, or the two around it
+            at[:, j] = f[0], 0.5 * (f[lo] + f[hi]), f[m]
+            speed[:, j] = v[0], 0.5 * (v[lo] + v[hi]), v[m]
         self.last, self._last_speed = at[2].copy(), speed[2].copy()
         if first:
             self.history.append(at[0].copy())
