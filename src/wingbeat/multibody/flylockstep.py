@@ -107,17 +107,16 @@ class LockstepFullLoads:
     def _new_plates(self) -> SteppedPlates:
         from wingbeat.section_model import SectionModel
         from wingbeat.strip import STATION_THREADS
+        from wingbeat.vortex.plate_checks import fastest_point_speed, reference_speed
         from wingbeat.vortex.stepped import SteppedPlates
 
         plates, u_max = [], []
         for _side in (0, 1):
             for st, cyc in zip(self.stations, self._cycle, strict=True):
                 plate = SectionModel.of_case(self.case, st.chord_m).plate()
-                plate.lesp_reference_speed = float(np.sqrt(np.mean(cyc.x_dot**2 + cyc.y_dot**2)))
+                plate.lesp_reference_speed = reference_speed(cyc, st.chord_m)
                 plates.append(plate)
-                u_max.append(
-                    float(np.max(np.hypot(cyc.x_dot, cyc.y_dot) + np.abs(cyc.theta_dot) * st.chord_m))
-                )
+                u_max.append(fastest_point_speed(cyc, st.chord_m))
         return SteppedPlates(plates, u_max, threads=STATION_THREADS)
 
     def start(self, t_end: float | None = None) -> None:

@@ -40,6 +40,7 @@ from wingbeat.vortex.plate_checks import (
     check_positive,
     check_rules,
     check_section,
+    reference_speed,
     setting_choice,
     snapshot_steps,
 )
@@ -336,9 +337,7 @@ class VortexPlate:
         cap = 2 * n
         u_ref = self.lesp_reference_speed
         if u_ref is None:
-            u_ref = float(np.sqrt(np.mean(motion.x_dot**2 + motion.y_dot**2)))
-            if not u_ref > 0.0:
-                u_ref = float(np.sqrt(np.mean(motion.theta_dot**2))) * self.chord or 1.0
+            u_ref = reference_speed(motion, self.chord)
         out = stepper.allocate_outputs(n, self.n_elements, steps.size, cap)
         wake = allocate_wake(cap)
         # contiguous float64 arrays: one kernel signature

@@ -21,6 +21,21 @@ from wingbeat.vortex.settings import NAMES
 Snapshots = str | int | Sequence[int] | None
 
 
+def fastest_point_speed(motion: PlanarMotion, chord: float) -> float:
+    """An upper bound of the speed of any point of the plate over ``motion`` (m/s): the pivot's
+    speed plus the pitch rate times the chord."""
+    return float(np.max(np.hypot(motion.x_dot, motion.y_dot) + np.abs(motion.theta_dot) * chord))
+
+
+def reference_speed(motion: PlanarMotion, chord: float) -> float:
+    """The default LESP reference speed of a plate over ``motion`` (m/s): the pivot's rms
+    speed, else (a plate pitching in place) the rms pitch rate times the chord, else 1."""
+    u = float(np.sqrt(np.mean(motion.x_dot**2 + motion.y_dot**2)))
+    if not u > 0.0:
+        u = float(np.sqrt(np.mean(motion.theta_dot**2))) * chord or 1.0
+    return u
+
+
 def check_bounded(
     motion: PlanarMotion, gamma_bound: np.ndarray, force: np.ndarray, chord: float, u_max: float | None = None
 ) -> None:
@@ -33,7 +48,7 @@ def check_bounded(
     "Known limits") crosses it within a few steps.
     """
     if u_max is None:
-        u_max = float(np.max(np.hypot(motion.x_dot, motion.y_dot) + np.abs(motion.theta_dot) * chord))
+        u_max = fastest_point_speed(motion, chord)
     limit = 10.0 * math.pi * chord * max(u_max, 1e-300)
     total = np.abs(gamma_bound.sum(axis=1))
     bad = ~np.isfinite(total) | (total > limit) | ~np.all(np.isfinite(force), axis=1)
