@@ -25,8 +25,6 @@ if TYPE_CHECKING:
 
 __all__ = ["load_checkpoint", "save_checkpoint"]
 
-_RECORDED = ("t", "x", "R", "V", "tau", "gerr", "paero")
-
 
 def _identity(flight: FreeFlight, n_steps: int) -> dict[str, str]:
     """What a checkpoint must match to be continued."""
@@ -51,7 +49,7 @@ def save_checkpoint(
     x, R, V = state
     arrays: dict[str, Any] = {f"id_{k}": np.array(v) for k, v in _identity(flight, n_steps).items()}
     arrays.update(step=np.array(step), x=x, R=R, V=V, impulse=np.asarray(impulse))
-    arrays.update({f"out_{k}": np.array(out[k]) for k in _RECORDED})
+    arrays.update({f"out_{k}": np.array(v) for k, v in out.items()})
     loads_state = getattr(flight.loads, "state", None)
     if loads_state is not None:
         arrays.update({f"loads_{k}": v for k, v in loads_state().items()})
@@ -71,7 +69,7 @@ def load_checkpoint(
                 "checkpoint",
                 f"{path} was written by a different flight ({k} differs): delete it to start afresh",
             )
-    out = {k: list(d[f"out_{k}"]) for k in _RECORDED}
+    out = {k[4:]: list(v) for k, v in d.items() if k.startswith("out_")}
     restore = getattr(flight.loads, "restore", None)
     if restore is not None:
         restore({k[6:]: v for k, v in d.items() if k.startswith("loads_")})
