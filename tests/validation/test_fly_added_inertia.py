@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from scipy.integrate import simpson, solve_ivp
 
+from wingbeat.bem.interaction import wing_pair_at_reversal
 from wingbeat.bem.loads import added_inertia_loads
 from wingbeat.cases import fruitfly_earth
 from wingbeat.errors import InputError
@@ -20,7 +21,8 @@ from wingbeat.multibody.added_inertia import (
     wing_stations,
 )
 from wingbeat.multibody.fly import FreeFlight
-from wingbeat.multibody.flymodel import wing_relative_motion
+from wingbeat.multibody.flymodel import FlyConfig, wing_relative_motion
+from wingbeat.multibody.wingpair import WingPairCoupling, _plane_pose
 from wingbeat.stations import station_motion
 
 CASE = fruitfly_earth()
@@ -86,7 +88,13 @@ def _added_torque(case, spc):
     aerodynamic load, with minus without M_A in the mass matrix."""
     runs = [
         FreeFlight(
-            case, aero="off", gravity=False, fixed_body=True, steps_per_cycle=spc, added_inertia=ai
+            case,
+            aero="off",
+            gravity=False,
+            fixed_body=True,
+            steps_per_cycle=spc,
+            added_inertia=ai,
+            wing_interaction=False,  # the identity below is that of the strips' own blocks
         ).run(1)
         for ai in (True, False)
     ]
@@ -126,8 +134,7 @@ def _record(ff, cycles):
         _, lam = s.solve(t, x, R, V)
         CL = s.constraint_loads(t, x, R, V, lam)
         w = np.array([ff.motion.at(k, t)[1] for k in (0, 1)])
-        M, _ = s.inertia(t)
-        P = np.einsum("kij,kj->ki", M, V)[:, :3]
+        P = s.momenta(t, V)[:, :3]
         out["t"].append(t)
         out["E"].append(s.kinetic_energy(t, V))
         out["Pi"].append(s.impulse(t, x, R, V))
@@ -142,8 +149,11 @@ def _record(ff, cycles):
 
 @pytest.fixture(scope="module")
 def ideal_flight():
-    """The flapping fly in an ideal fluid: added inertia, no wake, no gravity, from rest, 1 cycle."""
-    ff = FreeFlight(CASE, aero="off", gravity=False, steps_per_cycle=200, added_inertia=True)
+    """The flapping fly in an ideal fluid: added inertia (each body's own block), no wake, no
+    gravity, from rest, 1 cycle (the wing-wing blocks: test_fly_wing_pair.py)."""
+    ff = FreeFlight(
+        CASE, aero="off", gravity=False, steps_per_cycle=200, added_inertia=True, wing_interaction=False
+    )
     return ff, _record(ff, 1)
 
 
@@ -233,7 +243,8 @@ def test_swim_per_cycle_against_the_reconstruction_equation(ideal_flight):
 def test_added_inertia_option():
     with pytest.raises(InputError, match="added_inertia"):
         FreeFlight(CASE, aero="full", added_inertia=True)
-    ff = FreeFlight(CASE, aero="quasi-steady", steps_per_cycle=16, added_inertia=True)
+    ff = FreeFlight(CASE, aero="quasi-steady", steps_per_cycle=16, added_inertia=True, wing_interaction=False)
+    assert ff.system.coupling is None
     fam = fly_added_mass(CASE)
     np.testing.assert_array_equal(ff.bodies[1].added_mass, fam.right_wing)
     # the left wing's is the mirror image; its kinetic energy for mirrored twists is the right's
@@ -243,3 +254,71 @@ def test_added_inertia_option():
     assert ff.bodies[0].added_mass[1, 1] == pytest.approx(
         0.8126 * CASE.environment.density_kg_m3 * 4 / 3 * np.pi * 1.25e-3 * 0.4e-3**2, rel=1e-3
     )
+
+
+# the wing-wing added mass (issue 17 item 3, wingbeat.multibody.wingpair) ------------------------
+
+
+@pytest.fixture(scope="module")
+def pair():
+    """A coarse table (64 samples, 32 elements per section: 3 s) of the Earth fly's wing pair."""
+    return WingPairCoupling(CASE, samples=64, elements=32)
+
+
+def test_pair_at_the_reversal_is_the_multibody_bem_of_the_facing_sections(pair):
+    """At the stroke reversal the strip pair in the body's plane is the configuration of
+    bem.interaction.wing_pair_at_reversal (spans parallel, chords vertical, pivots 2 p_y apart),
+    built independently: the interaction equals that BEM's matrix minus each section alone."""
+    T = CASE.kinematics.period_s
+    ang = CASE.kinematics.evaluate(np.array([0.25 * T]))
+    assert abs(abs(ang.alpha[0]) - np.pi / 2) < 1e-12 and abs(ang.beta[0] - np.pi / 2) < 1e-12
+    poses = [(wing_relative_motion(ang, left=side)[0][0], FlyConfig().joint(side)) for side in (0, 1)]
+    case = CASE.with_updates(full_model={"bem_elements": 32})
+    ratios = []
+    for st in pair.strips:
+        s = np.concatenate([_plane_pose(poses[0], st.r, False)[0], _plane_pose(poses[1], st.r, True)[0]])
+        ref = wing_pair_at_reversal(case, st.r, 0.0, FlyConfig().joint_offset_m[1])
+        expected = ref.matrix - np.block([[ref.alone[0], np.zeros((3, 3))], [np.zeros((3, 3)), ref.alone[1]]])
+        scale = np.abs(expected).max()
+        assert np.abs(st.interaction(s) - expected).max() < 1e-9 * scale
+        ratios.append(abs(ref.matrix[0, 3]) / ref.alone[0][0, 0])  # normal-normal (plane x: chords vertical)
+    assert max(ratios) > 0.15 and min(ratios) > 0.01  # the facing sections couple (docs/free_flight.md)
+
+
+def test_pair_table_rate_agrees_with_its_pose_derivatives_between_samples(pair):
+    """dM_int/dt of the interpolated table against the pose derivatives (central differences of
+    the wings' poses, no time involved) along the wings' relative motion, half-way between samples."""
+    T = pair.period_s
+    t = (np.arange(64) + 0.5) * T / 64
+    ang = CASE.kinematics.evaluate(t)
+    xi = np.zeros((t.size, 12))
+    xi[:, 3:6] = wing_relative_motion(ang, left=False)[1]
+    xi[:, 9:12] = wing_relative_motion(ang, left=True)[1]
+    rate = np.stack([pair.rate(float(x)) for x in t])
+    pred = np.stack([np.einsum("d,dab->ab", xi[n], pair.pose_derivatives(float(x))) for n, x in enumerate(t)])
+    assert np.abs(rate - pred).max() < 2e-2 * np.abs(rate).max()
+    own = wing_added_mass(CASE)
+    M = np.stack([pair.matrix(float(x)) for x in t])
+    assert np.abs(M[:, 2, 8]).max() > 0.1 * own[2, 2]  # normal-normal coupling near the reversals
+    assert np.abs(M[np.abs(np.cos(2 * np.pi * t / T)) > 0.9, 2, 8]).max() < 1e-2 * own[2, 2]  # mid-stroke
+
+
+def test_wings_that_overlap_are_refused():
+    with pytest.raises(InputError, match="overlap"):
+        WingPairCoupling(CASE, FlyConfig(joint_offset_m=(0.0, 0.0, 0.1e-3)), samples=8, elements=16)
+
+
+def test_ideal_fluid_with_the_wing_pair_conserves_impulse_and_energy(pair, monkeypatch):
+    """With the wing-wing blocks (configuration-dependent, with their rate and configuration
+    loads) the total impulse of bodies plus fluid stays zero and the joint torques' work equals
+    the change of kinetic energy, to the same tolerances as with the own blocks alone."""
+    monkeypatch.setattr("wingbeat.multibody.fly.wing_pair_coupling", lambda case, config: pair)
+    ff = FreeFlight(CASE, aero="off", gravity=False, steps_per_cycle=200, added_inertia=True)
+    assert ff.system.coupling is pair
+    r = _record(ff, 1)
+    scale = r["scale"].max()
+    assert np.abs(r["Pi"][:, :3]).max() < 3e-6 * scale
+    assert np.abs(r["Pi"][:, 3:]).max() < 3e-6 * scale * CASE.morphology.wing_length_m
+    t, E, P = r["t"], r["E"], r["P"]
+    for k in range(20, t.size, 20):
+        assert abs(simpson(P[: k + 1], x=t[: k + 1]) - (E[k] - E[0])) < 1e-5 * E.max()

@@ -232,6 +232,7 @@ class ClosedLoopFlight:
             steps_per_cycle=steps_per_cycle,
             config=config,
             coupled_stations=coupled_stations,
+            wing_interaction=False,  # its tables hold the prescribed wingbeat, not the controlled one
         )
         self.controller = controller
         self.latency_s = float(latency_s)

@@ -28,7 +28,7 @@ linear nor the angular impulse of the system.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import overload
+from typing import Protocol, overload
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -43,6 +43,22 @@ __all__ = ["MultibodySystem"]
 
 #: ``loads(t, x, R, V) -> (k, 6)``: further loads on each body in its axes (force; torque about its origin).
 Loads = Callable[[float, FloatArray, FloatArray, FloatArray], ArrayLike]
+
+
+class Coupling(Protocol):
+    """Added mass shared by two bodies that depends on their poses relative to a third
+    (:class:`~wingbeat.multibody.wingpair.WingPairCoupling`): ``matrix(t)`` (12, 12) on the twists
+    of bodies ``WINGS``, its time derivative ``rate(t)``, and ``rho(t, x, R, V)`` (3, 6), the
+    configuration loads on bodies ``(BODY, *WINGS)``."""
+
+    BODY: int
+    WINGS: tuple[int, int]
+
+    def matrix(self, t: float) -> FloatArray: ...
+
+    def rate(self, t: float) -> FloatArray: ...
+
+    def rho(self, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> FloatArray: ...
 
 
 class MultibodySystem:
@@ -62,6 +78,10 @@ class MultibodySystem:
         Constraint stabilisation (default projection after every step).
     baumgarte : (a, b)
         Baumgarte rates (1/s) for ``stabilisation="baumgarte"``.
+    coupling : Coupling, optional
+        Added mass shared by two bodies (the wing-wing blocks): the mass matrix is then dense,
+        and the load gains ``-dM/dt V`` of the shared blocks and their configuration loads
+        ``rho`` (:mod:`.wingpair`).
     """
 
     def __init__(
@@ -73,6 +93,7 @@ class MultibodySystem:
         stabilisation: str = "projection",
         baumgarte: tuple[float, float] = (10.0, 10.0),
         projection_tol: float = 1e-13,
+        coupling: Coupling | None = None,
     ):
         self.bodies = list(bodies)
         self.joints = list(joints)
@@ -92,6 +113,10 @@ class MultibodySystem:
         self._MB = [b.spatial_inertia() for b in self.bodies]
         self._time_dependent = any(callable(b.added_mass) for b in self.bodies)
         self._Mcache: tuple[float, FloatArray, FloatArray] | None = None
+        self.coupling = coupling
+        self._Acache: tuple[float, FloatArray] | None = None
+        if coupling is not None:
+            self._slots = np.concatenate([np.arange(6 * i, 6 * i + 6) for i in coupling.WINGS])
 
     # inertia ------------------------------------------------------------------------------
     def inertia(self, t: float) -> tuple[FloatArray, FloatArray]:
@@ -106,6 +131,36 @@ class MultibodySystem:
             dM[i] = dMA
         self._Mcache = (t, M, dM)
         return M, dM
+
+    def mass_matrix(self, t: float) -> FloatArray:
+        """The whole mass matrix (6k, 6k): the bodies' blocks plus the shared (coupling) ones."""
+        if self._Acache is not None and self._Acache[0] == t:
+            return self._Acache[1]
+        M, _ = self.inertia(t)
+        A = np.zeros((6 * self.k, 6 * self.k))
+        for i in range(self.k):
+            A[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] = M[i]
+        if self.coupling is not None:
+            A[np.ix_(self._slots, self._slots)] += self.coupling.matrix(t)
+        self._Acache = (t, A)
+        return A
+
+    def momenta(self, t: float, V: FloatArray) -> FloatArray:
+        """Each body's momentum ``(P, L)`` in its axes, ``(M V)_i`` (k, 6), shared blocks included."""
+        if self.coupling is None:
+            M, _ = self.inertia(t)
+            out: FloatArray = np.einsum("kij,kj->ki", M, V)
+            return out
+        return (self.mass_matrix(t) @ V.reshape(-1)).reshape(self.k, 6)
+
+    def _coupling_load(self, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> FloatArray:
+        """``rho - dM_shared/dt V`` of the coupling (k, 6) (its Q_vel is in the momenta)."""
+        c = self.coupling
+        assert c is not None
+        Q = np.zeros((self.k, 6))
+        Q[np.array([c.BODY, *c.WINGS])] += c.rho(t, x, R, V)
+        Q.reshape(-1)[self._slots] -= c.rate(t) @ V.reshape(-1)[self._slots]
+        return Q
 
     # constraints --------------------------------------------------------------------------
     def _pose(self, idx: int | None, x: FloatArray, R: FloatArray, V: FloatArray) -> State:
@@ -176,14 +231,16 @@ class MultibodySystem:
 
     def generalized_load(self, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> FloatArray:
         """``Q = Q_ext + Q_vort - Q_vel - Q_AM`` (3.37), (k, 6)."""
-        M, dM = self.inertia(t)
-        PL = np.einsum("kij,kj->ki", M, V)
+        _, dM = self.inertia(t)
+        PL = self.momenta(t, V)
         v, w = V[:, :3], V[:, 3:]
         P, L = PL[:, :3], PL[:, 3:]
         Qvel = np.concatenate([cross(w, P), cross(w, L) + cross(v, P)], axis=1)
         Q: FloatArray = self.gravity_loads(R) - Qvel
         if self._time_dependent:
             Q -= np.einsum("kij,kj->ki", dM, V)
+        if self.coupling is not None:
+            Q += self._coupling_load(t, x, R, V)
         if self.loads is not None:
             extra: FloatArray = np.asarray(self.loads(t, x, R, V), dtype=float).reshape(self.k, 6)
             Q = Q + extra
@@ -195,6 +252,9 @@ class MultibodySystem:
         M, _ = self.inertia(t)
         Q = self.generalized_load(t, x, R, V).reshape(-1)
         n = 6 * self.k
+        if self.m == 0 and self.coupling is not None:
+            Vd = np.asarray(np.linalg.solve(self.mass_matrix(t), Q), dtype=float)
+            return Vd.reshape(self.k, 6), np.zeros(0)
         if self.m == 0:
             Vdot = np.asarray(np.linalg.solve(M, Q.reshape(self.k, 6, 1))[..., 0], dtype=float)
             return Vdot, np.zeros(0)
@@ -205,7 +265,9 @@ class MultibodySystem:
             g = self.constraint_residuals(t, x, R)
             zeta = zeta - 2.0 * a * (C @ V.reshape(-1) - eta) - b * b * g
         A = np.zeros((n + self.m, n + self.m))
-        for i in range(self.k):
+        if self.coupling is not None:
+            A[:n, :n] = self.mass_matrix(t)
+        for i in range(self.k if self.coupling is None else 0):
             A[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] = M[i]
         A[:n, n:] = C.T
         A[n:, :n] = C
@@ -233,6 +295,8 @@ class MultibodySystem:
 
     # stabilisation by projection ----------------------------------------------------------
     def _minv_ct(self, t: float, C: FloatArray) -> FloatArray:
+        if self.coupling is not None:
+            return np.asarray(np.linalg.solve(self.mass_matrix(t), C.T), dtype=float)
         M, _ = self.inertia(t)
         Minv = np.linalg.inv(M)
         MiCt = np.zeros((6 * self.k, self.m))
@@ -263,7 +327,9 @@ class MultibodySystem:
 
     # invariants ---------------------------------------------------------------------------
     def kinetic_energy(self, t: float, V: FloatArray) -> float:
-        """``1/2 V^T (M_B + M_A) V`` summed over bodies (J)."""
+        """``1/2 V^T (M_B + M_A) V`` summed over bodies, shared blocks included (J)."""
+        if self.coupling is not None:
+            return 0.5 * float(np.sum(V * self.momenta(t, V)))
         M, _ = self.inertia(t)
         return 0.5 * float(np.einsum("ki,kij,kj->", V, M, V))
 
@@ -274,8 +340,7 @@ class MultibodySystem:
     def impulse(self, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> FloatArray:
         """Spatial impulse (3.31-3.32): linear ``sum R P`` and angular ``sum x x R P + R L`` about
         the inertial origin, shape (6,)."""
-        M, _ = self.inertia(t)
-        PL = np.einsum("kij,kj->ki", M, V)
+        PL = self.momenta(t, V)
         P = np.einsum("kij,kj->ki", R, PL[:, :3])
         L = np.einsum("kij,kj->ki", R, PL[:, 3:])
         return np.concatenate([P.sum(0), (cross(x, P) + L).sum(0)])

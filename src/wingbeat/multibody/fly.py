@@ -20,6 +20,7 @@ import numpy as np
 from wingbeat.errors import InputError
 from wingbeat.liegroup import SO3, FloatArray
 from wingbeat.multibody.added_inertia import fly_added_mass
+from wingbeat.multibody.wingpair import wing_pair_coupling
 from wingbeat.multibody.dae import MultibodySystem
 from wingbeat.multibody.flycheckpoint import load_checkpoint, save_checkpoint
 from wingbeat.multibody.flygrid import Motion, OffGridError, StageGrid, WingMotion, relative_motion
@@ -92,6 +93,10 @@ class FreeFlight:
         Put the fluid's added inertia into the mass matrix (:mod:`.added_inertia`: the wings'
         strip-integrated BEM matrices, the body's spheroid) and leave the quasi-steady
         added-mass term out of the loads (default off; not with ``aero="full"``).
+    wing_interaction : bool
+        With the added inertia, also the added mass the two wings share (:mod:`.wingpair`: the
+        wing-wing blocks near the stroke reversals, their rate and configuration loads; default
+        on). Off: each body carries only its own block.
 
     Attributes
     ----------
@@ -115,6 +120,7 @@ class FreeFlight:
         initial_attitude: Sequence[float] | FloatArray | None = None,
         coupled_stations: int = COUPLED_STATIONS,
         added_inertia: bool = False,
+        wing_interaction: bool = True,
     ):
         if aero not in AERO_MODES:
             raise InputError("aero", f"must be one of {', '.join(AERO_MODES)}, got {aero!r}")
@@ -134,6 +140,8 @@ class FreeFlight:
         self.h = self.grid.h
         self.added_inertia = bool(added_inertia) or aero == "full-coupled"
         self.added_mass = fly_added_mass(case, config) if self.added_inertia else None
+        self.wing_interaction = self.added_inertia and bool(wing_interaction)
+        self.pair = wing_pair_coupling(case, config) if self.wing_interaction else None
         self.bodies = fly_bodies(
             case.morphology, config, None if self.added_mass is None else self.added_mass.as_list()
         )
@@ -154,7 +162,7 @@ class FreeFlight:
         ]
         if self.fixed_body:
             joints.append(FixedJoint(None, 0, np.zeros(3), np.zeros(3), self.R0))
-        return MultibodySystem(self.bodies, joints, gravity=self.gravity, loads=loads)
+        return MultibodySystem(self.bodies, joints, gravity=self.gravity, loads=loads, coupling=self.pair)
 
     # initial state (wingbeat.multibody.flytrim) -------------------------------------------
     def trimmed_initial_impulse(self, iterations: int = 8, tol_rad_per_cycle: float = 1e-6) -> FloatArray:
@@ -251,6 +259,7 @@ class FreeFlight:
             initial_attitude=SO3(self.R0).log(),
             coupled_stations=self.coupled_stations,
             added_inertia=True,
+            wing_interaction=self.wing_interaction,
         )
 
     @staticmethod
@@ -298,6 +307,7 @@ class FreeFlight:
             "wall_time_s": wall,
             "quasi_hover": self.loads.quasi_hover,
             **({"added_inertia": True} if self.added_inertia else {}),
+            **({"wing_interaction": True} if self.wing_interaction else {}),
             "initial_impulse": [float(v) for v in impulse],
         }
 

@@ -34,12 +34,12 @@ State = tuple[FloatArray, FloatArray, FloatArray]
 
 def impulse_matrix(system: MultibodySystem, x: FloatArray, R: FloatArray) -> FloatArray:
     """G (6, 6k): total impulse (3.31-3.32) ``Pi = G V`` (linear; angular about the origin)."""
-    M, _ = system.inertia(0.0)
+    A = system.mass_matrix(0.0)
     G = np.zeros((6, 6 * system.k))
     for i in range(system.k):
-        Pm = R[i] @ M[i][:3]
-        G[:3, 6 * i : 6 * i + 6] = Pm
-        G[3:, 6 * i : 6 * i + 6] = np.cross(x[i], Pm.T).T + R[i] @ M[i][3:]
+        Pm = R[i] @ A[6 * i : 6 * i + 3]
+        G[:3] += Pm
+        G[3:] += np.cross(x[i], Pm.T).T + R[i] @ A[6 * i + 3 : 6 * i + 6]
     return G
 
 
@@ -65,6 +65,19 @@ def hover_fluid_impulse(flight: FreeFlight) -> FloatArray:
         xj = flight.R0 @ flight.config.joint(side)
         out[:3] += p.mean(axis=0)
         out[3:] += (np.cross(xj, p) + L).mean(axis=0)
+    pair = flight.system.coupling
+    if pair is not None:  # the wing-wing blocks' share: M_int (V_R, V_L) with the body at rest
+        t = flight.grid.times()
+        VW = np.zeros((len(t), 12))
+        VW[:, 3:6], VW[:, 9:12] = flight.motion.sides[0][1], flight.motion.sides[1][1]
+        PL = np.einsum("nij,nj->ni", np.stack([pair.matrix(float(tt)) for tt in t]), VW)
+        for side in (0, 1):
+            Rw = flight.R0 @ flight.motion.rotation(side)
+            p = np.einsum("nij,nj->ni", Rw, PL[:, 6 * side : 6 * side + 3])
+            L = np.einsum("nij,nj->ni", Rw, PL[:, 6 * side + 3 : 6 * side + 6])
+            xj = flight.R0 @ flight.config.joint(side)
+            out[:3] += p.mean(axis=0)
+            out[3:] += (np.cross(xj, p) + L).mean(axis=0)
     return out
 
 
