@@ -147,7 +147,10 @@ def test_cli_fly_control_and_refusals(tmp_path):
     assert res.exit_code == 0, res.output
     ds = xr.open_dataset(tmp_path / "a" / "trajectory.nc")
     assert "u_stroke_offset_rad" in ds and abs(ds["roll_deg"].values[24] - 5) < 0.5
-    bad = CliRunner().invoke(app, ["fly", "fruitfly-earth", "--control", "pi", "--out", str(tmp_path / "b")])
+    bad = CliRunner().invoke(
+        app,
+        ["fly", "fruitfly-earth", "--aero", "quasi-steady", "--control", "pi", "--out", str(tmp_path / "b")],
+    )
     assert bad.exit_code == 2 and "quasi-steady-coupled" in bad.output
     bad = CliRunner().invoke(
         app,

@@ -51,17 +51,25 @@ def fly(
     case: str = typer.Argument(..., help="preset name (fruitfly-earth, fruitfly-mars) or a TOML case file"),
     cycles: int = typer.Option(5, "--cycles", help="flapping cycles to fly (range of numerics.cycles)"),
     aero: AeroChoice = typer.Option(
-        AeroChoice.quasi_steady,
+        AeroChoice.quasi_steady_coupled,
         "--aero",
-        help="wing loads: full-coupled steps the full model's vortex plates with the body "
-        "(added inertia in the mass matrix)",
+        help="wing loads: quasi-steady-coupled (default) and full-coupled take the body's motion "
+        "into the loads (full-coupled steps the full model's vortex plates with the body); "
+        "quasi-steady and full are tabulated from the prescribed wingbeat (quasi-hover)",
     ),
     gravity: bool = typer.Option(True, "--gravity/--no-gravity", help="apply the case's gravity"),
     fixed_body: bool = typer.Option(False, "--fixed-body", help="weld the body in place (tethered fly)"),
-    added_inertia: bool = typer.Option(
-        False,
+    added_inertia: bool | None = typer.Option(
+        None,
         "--added-inertia/--no-added-inertia",
-        help="the fluid's added inertia (BEM strips) in the mass matrix, none in the QS loads",
+        help="the fluid's added inertia (BEM strips) in the mass matrix, none in the QS loads "
+        "(default: on, except with --aero full, whose tabulated loads carry it)",
+    ),
+    wing_interaction: bool | None = typer.Option(
+        None,
+        "--wing-interaction/--no-wing-interaction",
+        help="with the added inertia, the added mass the two wings share near the stroke reversals "
+        "(default: on without --control/--perturb; not tabulated for a controlled wingbeat)",
     ),
     steps_per_cycle: int = typer.Option(
         200,
@@ -119,22 +127,17 @@ def fly(
         out if out is not None else default_out(case_label(case), "fly"), owner=owner, overwrite=overwrite
     )
     preflight_fly(c, aero.value, cycles, steps_per_cycle)
+    closed = control is not ControlChoice.none or bool(perturb)
+    added_inertia, wing_interaction = _check_inertia(aero, closed, added_inertia, wing_interaction)
     if aero in (AeroChoice.full, AeroChoice.full_coupled):
         from wingbeat.progress import compiling_note
 
         compiling_note(lambda text: typer.echo(text, err=True))
-    closed = control is not ControlChoice.none or bool(perturb)
     latency_ms = c.control.latency_ms if latency_ms is None else latency_ms
     blend = c.control.blend_wingbeats if blend is None else blend
     kicks = _check_control(aero, fixed_body, perturb, blend, latency_ms) if closed else []
     gains = c.control.pi.overrides() | _parse_pi_gains(pi_gains, control)
     weighting = _check_weighting(lqr_weighting, control, c.control.lqr_weighting)
-    if added_inertia and (aero is AeroChoice.full or closed):
-        raise InputError(
-            "--added-inertia",
-            "needs --aero quasi-steady, quasi-steady-coupled or off, without --control/--perturb "
-            "(the full model's loads already hold the BEM added inertia)",
-        )
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # a divergence is reported by the save, once
         tick, close = step_callback("fly", "step")
@@ -153,6 +156,7 @@ def fly(
                     gains,
                     weighting,
                     aero.value,
+                    added_inertia,
                 )
             else:
                 sim = FreeFlight(
@@ -162,6 +166,7 @@ def fly(
                     fixed_body=fixed_body,
                     steps_per_cycle=steps_per_cycle,
                     added_inertia=added_inertia,
+                    wing_interaction=wing_interaction,
                 )
                 result = sim.run(cycles, progress=tick, checkpoint=_checkpoint(out_dir, aero, overwrite))
         finally:
@@ -173,6 +178,29 @@ def fly(
     (out_dir / FLY_CHECKPOINT).unlink(missing_ok=True)  # the run is saved whole: nothing to continue
     _report(c, result, cycles, aero.value, gravity, fixed_body)
     typer.echo(f"wrote {len(paths)} files to {out_dir}/")
+
+
+def _check_inertia(
+    aero: AeroChoice, closed: bool, added_inertia: bool | None, wing_interaction: bool | None
+) -> tuple[bool, bool]:
+    """The coupled equations by default: the added inertia in the mass matrix wherever the loads
+    allow it (not ``--aero full``: its tabulated loads carry it; always with ``full-coupled``),
+    with the wing-wing blocks in open loop (their tables hold the prescribed wingbeat)."""
+    if added_inertia and aero is AeroChoice.full:
+        raise InputError(
+            "--added-inertia",
+            "not with --aero full: its tabulated loads already hold the BEM added inertia "
+            "(--aero full-coupled puts it in the mass matrix)",
+        )
+    if added_inertia is False and aero is AeroChoice.full_coupled:
+        raise InputError("--no-added-inertia", "not with --aero full-coupled: it needs the added inertia")
+    inertia = aero is not AeroChoice.full if added_inertia is None else added_inertia
+    if wing_interaction and (closed or not inertia):
+        raise InputError(
+            "--wing-interaction",
+            "needs the added inertia and no --control/--perturb (its tables hold the prescribed wingbeat)",
+        )
+    return inertia, inertia and not closed and wing_interaction is not False
 
 
 def _checkpoint(out_dir: Path, aero: AeroChoice, overwrite: bool) -> Path | None:
@@ -259,12 +287,19 @@ def _report(c: Case, result: FlightResult, cycles: int, aero: str, gravity: bool
     summary = result.summary()
     typer.echo(
         f"case {c.name}: {cycles} cycles, aero {aero}, gravity {'on' if gravity else 'off'}"
-        f"{', fixed body' if fixed_body else ''}\n"
+        f"{', fixed body' if fixed_body else ''}, added inertia in the mass matrix: "
+        f"{_inertia_text(result.info)}\n"
         f"final position (mm): {np.round(np.array(summary['final_position_m']) * 1e3, 4).tolist()}\n"
         f"max attitude deviation: {summary['max_attitude_deviation_deg']:.4g} deg\n"
         f"mean mechanical power: {summary['mean_mechanical_power_W']:.4g} W "
         f"(positive part {summary['mean_positive_power_W']:.4g} W)"
     )
+
+
+def _inertia_text(info: dict[str, object]) -> str:
+    if not info.get("added_inertia"):
+        return "no"
+    return "own blocks and wing-wing" if info.get("wing_interaction") else "own blocks"
 
 
 def _closed_loop(
@@ -279,6 +314,7 @@ def _closed_loop(
     gains: dict[str, float],
     weighting: str,
     aero: str = "quasi-steady-coupled",
+    added_inertia: bool = False,
 ) -> FlightResult:
     """Trim and linearise (for pi/lqr), design the controller (PI: :func:`.pidesign.design_pi`,
     then the ``gains`` overrides: the case's ``[control.pi]``, then ``--pi-gains``; inputs limited
@@ -297,7 +333,11 @@ def _closed_loop(
             "trimming hover and linearising the wingbeat map (about 70 one-wingbeat runs) ...", err=True
         )
         smap = StroboscopicMap(
-            case, steps_per_cycle=steps_per_cycle, latency_s=latency_s, blend_fraction=blend
+            case,
+            steps_per_cycle=steps_per_cycle,
+            latency_s=latency_s,
+            blend_fraction=blend,
+            added_inertia=added_inertia,
         )
         trim = trim_hover(smap)
         lin = linearise(smap, trim)
@@ -316,6 +356,7 @@ def _closed_loop(
         kicks=kicks,
         steps_per_cycle=steps_per_cycle,
         aero=aero,
+        added_inertia=added_inertia,
     )
     return flight.run(cycles, start=start, progress=tick)
 

@@ -31,7 +31,12 @@ from wingbeat.errors import InputError
 from wingbeat.liegroup import SO3, FloatArray
 from wingbeat.multibody.controlinputs import INPUTS, ControlledMotion, InputSchedule
 from wingbeat.multibody.fly import FreeFlight
-from wingbeat.multibody.flyloads import COUPLED_STATIONS, CoupledQuasiSteadyLoads, WingLoadTable
+from wingbeat.multibody.flyloads import (
+    COUPLED_STATIONS,
+    CoupledQuasiSteadyLoads,
+    WingLoadTable,
+    qs_components,
+)
 from wingbeat.multibody.flylockstep import LockstepFullLoads
 from wingbeat.multibody.flymodel import FlyConfig
 from wingbeat.multibody.flyresult import ControlRecord, FlightResult
@@ -202,6 +207,10 @@ class ClosedLoopFlight:
         The plant's loads: the coupled quasi-steady loads, or the full model's plates stepped
         with the body (:mod:`.flylockstep`, the added inertia in the mass matrix). The
         controllers are designed on the quasi-steady model either way.
+    added_inertia : bool
+        The fluid's added inertia in the mass matrix (each body's own block; the wing-wing blocks
+        of :mod:`.wingpair` are tabulated for the prescribed wingbeat and are left out under
+        control), none in the quasi-steady loads; implied by ``"full-coupled"``.
     """
 
     def __init__(
@@ -216,6 +225,7 @@ class ClosedLoopFlight:
         config: FlyConfig = FlyConfig(),
         gravity: bool = True,
         aero: str = "quasi-steady-coupled",
+        added_inertia: bool = False,
     ):
         if aero not in ("quasi-steady-coupled", "full-coupled"):
             raise InputError(
@@ -232,6 +242,7 @@ class ClosedLoopFlight:
             steps_per_cycle=steps_per_cycle,
             config=config,
             coupled_stations=coupled_stations,
+            added_inertia=added_inertia,
             wing_interaction=False,  # its tables hold the prescribed wingbeat, not the controlled one
         )
         self.controller = controller
@@ -253,7 +264,8 @@ class ClosedLoopFlight:
         if f.aero == "full-coupled":
             loads = LockstepFullLoads(f.case, motion, f.config, hover)
         else:
-            loads = CoupledQuasiSteadyLoads(f.case, motion, f.config, f.coupled_stations, hover)
+            comps = qs_components(True) if f.added_inertia else None  # the added mass is in M then
+            loads = CoupledQuasiSteadyLoads(f.case, motion, f.config, f.coupled_stations, hover, comps)
         return schedule, motion, loads, f.build_system(motion, loads)
 
     def run(

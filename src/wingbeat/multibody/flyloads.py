@@ -309,7 +309,7 @@ def load_model(
             raise InputError(
                 "added_inertia",
                 "not available with aero 'full': its tabulated loads carry the BEM added inertia "
-                "(the full model in lockstep with the dynamics, issue 17 item 4, is not built)",
+                "(aero 'full-coupled' puts it in the mass matrix)",
             )
         return TabulatedLoads(full_model_table(case, motion.grid.times()), motion)
     comps = qs_components(added_inertia) if added_inertia else None

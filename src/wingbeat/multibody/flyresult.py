@@ -202,6 +202,7 @@ def summarize(result: FlightResult) -> dict[str, Any]:
         summary["wing_length_m"] = result.wing_length_m
     if info.get("added_inertia"):
         summary["added_inertia_in_mass_matrix"] = True
+        summary["wing_wing_added_mass"] = bool(info.get("wing_interaction"))
     for key in (
         "control",
         "latency_s",

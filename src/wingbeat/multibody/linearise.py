@@ -64,6 +64,8 @@ class StroboscopicMap:
     The inputs are ``u_from`` at t = 0 and blend to ``u_to`` from ``phase * T`` over
     ``blend_fraction * T``, where ``phase`` is the fraction of a wingbeat in ``latency_s``
     (the blend of an input issued whole wingbeats earlier; ``phase + blend_fraction <= 1``).
+    ``added_inertia``: the plant of :class:`ClosedLoopFlight` with the fluid's added inertia in
+    the mass matrix.
     """
 
     def __init__(
@@ -73,6 +75,7 @@ class StroboscopicMap:
         blend_fraction: float = 0.5,
         latency_s: float = 0.0,
         coupled_stations: int = COUPLED_STATIONS,
+        added_inertia: bool = False,
     ):
         self.loop = ClosedLoopFlight(
             case,
@@ -80,6 +83,7 @@ class StroboscopicMap:
             blend_fraction=blend_fraction,
             steps_per_cycle=steps_per_cycle,
             coupled_stations=coupled_stations,
+            added_inertia=added_inertia,
         )
         self.period_s = self.loop.period_s
         self.latency_s = float(latency_s)
