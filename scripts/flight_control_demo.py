@@ -7,8 +7,9 @@ controllers with the latency of each experiment and flies: hover for 100 wingbea
 weightings) and the pitch 40 deg / roll 100 deg / yaw 40 deg kicks, measured with
 :func:`wingbeat.multibody.controlmetrics.recovery`. Another case (e.g. fruitfly-mars): its
 trim, modes and a 100-wingbeat LQR hover. Prints every figure the docs
-quote. ``python scripts/flight_control_demo.py [CASE] [STEPS_PER_CYCLE] [OUT_DIR]``; a few
-minutes at 50 steps per cycle on one core.
+quote. ``python scripts/flight_control_demo.py [CASE] [STEPS_PER_CYCLE] [OUT_DIR]
+[--added-inertia]`` (the plant and the design with the fluid's added inertia in the mass matrix,
+the default of ``wingbeat fly``); a few minutes at 50 steps per cycle on one core.
 """
 
 from __future__ import annotations
@@ -36,14 +37,16 @@ from wingbeat.multibody.pidesign import design_pi
 
 
 def main() -> None:
-    name = sys.argv[1] if len(sys.argv) > 1 else "fruitfly-earth"
-    spc = int(sys.argv[2]) if len(sys.argv) > 2 else 50
-    out = Path(sys.argv[3]) if len(sys.argv) > 3 else None
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    ai = "--added-inertia" in sys.argv
+    name = args[0] if args else "fruitfly-earth"
+    spc = int(args[1]) if len(args) > 1 else 50
+    out = Path(args[2]) if len(args) > 2 else None
     case = load_case(name)
     T = case.kinematics.period_s
     R = case.morphology.wing_length_m
-    report: dict[str, object] = {"case": name, "steps_per_cycle": spc, "period_s": T}
-    smap = StroboscopicMap(case, steps_per_cycle=spc)
+    report: dict[str, object] = {"case": name, "steps_per_cycle": spc, "period_s": T, "added_inertia": ai}
+    smap = StroboscopicMap(case, steps_per_cycle=spc, added_inertia=ai)
     trim = trim_hover(smap)
     report["trim"] = {
         "inputs_rad": trim.inputs.tolist(),
@@ -63,9 +66,9 @@ def main() -> None:
                 f"lambda={m.eigenvalue_per_s:.4f}/s period={m.period_s} double={m.doubling_time_s} half={m.half_time_s}"
             )
     if name != "fruitfly-earth":  # another vehicle: its modes and a 100-wingbeat LQR hover
-        lin = linearise(StroboscopicMap(case, steps_per_cycle=spc, latency_s=T), trim, 1e-4)
+        lin = linearise(StroboscopicMap(case, steps_per_cycle=spc, latency_s=T, added_inertia=ai), trim, 1e-4)
         res = ClosedLoopFlight(
-            case, LQRController(design_lqr(lin, R), lin), latency_s=T, steps_per_cycle=spc
+            case, LQRController(design_lqr(lin, R), lin), latency_s=T, steps_per_cycle=spc, added_inertia=ai
         ).run(100, start=trim.start())
         err = attitude_error(res, trim.body.attitude)
         dpos = np.linalg.norm(res.body_position - res.body_position[0], axis=1) / R
@@ -84,7 +87,9 @@ def main() -> None:
         ("roll100", 5e-3, 0.15, "roll:100deg@cycle3", 25),
         ("yaw40", 10e-3, 0.3, "yaw:40deg@cycle3", 25),
     ):
-        sm = StroboscopicMap(case, steps_per_cycle=spc, latency_s=latency_s, blend_fraction=blend)
+        sm = StroboscopicMap(
+            case, steps_per_cycle=spc, latency_s=latency_s, blend_fraction=blend, added_inertia=ai
+        )
         lin = linearise(sm, trim, 1e-4)
         design = design_pi(lin)
         print(label, "latency", latency_s, design)
@@ -103,7 +108,13 @@ def main() -> None:
             drop = (0, 1) if cname == "pi" else ()
             radius = float(np.abs(closed_loop_eigenvalues(lin, gain, drop=drop)).max())
             fl = ClosedLoopFlight(
-                case, ctl, latency_s=latency_s, blend_fraction=blend, steps_per_cycle=spc, kicks=kicks
+                case,
+                ctl,
+                latency_s=latency_s,
+                blend_fraction=blend,
+                steps_per_cycle=spc,
+                kicks=kicks,
+                added_inertia=ai,
             )
             res = fl.run(cycles, start=trim.start())
             err = attitude_error(res, trim.body.attitude)

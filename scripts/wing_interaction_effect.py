@@ -55,7 +55,7 @@ def main() -> None:
     t0 = time.perf_counter()
     pair = WingPairCoupling(case, samples=samples, elements=elements)
     print(f"{name}: table {samples} samples, {elements} elements, built in {time.perf_counter() - t0:.1f} s")
-    flymod.wing_pair_coupling = lambda c, cfg: pair  # this script's table for every flight below
+    flymod.flight_pair = lambda c, cfg, wanted: (pair if wanted is not False else None, None)  # this table
     spc = 200
     rows = {}
     for wi in (False, True):

@@ -9,7 +9,7 @@ from scipy.integrate import simpson, solve_ivp
 
 from wingbeat.bem.interaction import wing_pair_at_reversal
 from wingbeat.bem.loads import added_inertia_loads
-from wingbeat.cases import fruitfly_earth
+from wingbeat.cases import fruitfly_earth, fruitfly_mars
 from wingbeat.errors import InputError
 from wingbeat.frames import SectionFrame
 from wingbeat.liegroup import cross
@@ -312,7 +312,7 @@ def test_ideal_fluid_with_the_wing_pair_conserves_impulse_and_energy(pair, monke
     """With the wing-wing blocks (configuration-dependent, with their rate and configuration
     loads) the total impulse of bodies plus fluid stays zero and the joint torques' work equals
     the change of kinetic energy, to the same tolerances as with the own blocks alone."""
-    monkeypatch.setattr("wingbeat.multibody.fly.wing_pair_coupling", lambda case, config: pair)
+    monkeypatch.setattr("wingbeat.multibody.fly.flight_pair", lambda case, config, wanted: (pair, None))
     ff = FreeFlight(CASE, aero="off", gravity=False, steps_per_cycle=200, added_inertia=True)
     assert ff.system.coupling is pair
     r = _record(ff, 1)
@@ -322,3 +322,14 @@ def test_ideal_fluid_with_the_wing_pair_conserves_impulse_and_energy(pair, monke
     t, E, P = r["t"], r["E"], r["P"]
     for k in range(20, t.size, 20):
         assert abs(simpson(P[: k + 1], x=t[: k + 1]) - (E[k] - E[0])) < 1e-5 * E.max()
+
+
+def test_the_mars_wings_pass_through_each_other_so_the_pair_is_left_out_and_said_so():
+    """fruitfly-mars puts 3.9 mm chords on joints 0.3 mm off the midplane: its wings pitch through
+    each other at the reversals (docs/free_flight.md), so the pair's added mass is not defined."""
+    mars = fruitfly_mars()
+    ff = FreeFlight(mars, aero="off", gravity=False, steps_per_cycle=16, added_inertia=True)
+    assert ff.system.coupling is None and "overlap" in ff.pair_note
+    assert ff.run(1, trim=False).info["wing_interaction_left_out"] == ff.pair_note
+    with pytest.raises(InputError, match="overlap"):
+        FreeFlight(mars, aero="off", steps_per_cycle=16, added_inertia=True, wing_interaction=True)

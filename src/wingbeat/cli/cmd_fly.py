@@ -168,6 +168,8 @@ def fly(
                     added_inertia=added_inertia,
                     wing_interaction=wing_interaction,
                 )
+                if sim.pair_note:
+                    typer.echo(f"note: {sim.pair_note}", err=True)
                 result = sim.run(cycles, progress=tick, checkpoint=_checkpoint(out_dir, aero, overwrite))
         finally:
             close()
@@ -182,10 +184,11 @@ def fly(
 
 def _check_inertia(
     aero: AeroChoice, closed: bool, added_inertia: bool | None, wing_interaction: bool | None
-) -> tuple[bool, bool]:
+) -> tuple[bool, bool | None]:
     """The coupled equations by default: the added inertia in the mass matrix wherever the loads
     allow it (not ``--aero full``: its tabulated loads carry it; always with ``full-coupled``),
-    with the wing-wing blocks in open loop (their tables hold the prescribed wingbeat)."""
+    with the wing-wing blocks in open loop (their tables hold the prescribed wingbeat; None: where
+    the wings stay apart)."""
     if added_inertia and aero is AeroChoice.full:
         raise InputError(
             "--added-inertia",
@@ -200,7 +203,7 @@ def _check_inertia(
             "--wing-interaction",
             "needs the added inertia and no --control/--perturb (its tables hold the prescribed wingbeat)",
         )
-    return inertia, inertia and not closed and wing_interaction is not False
+    return inertia, (wing_interaction if inertia and not closed else False)
 
 
 def _checkpoint(out_dir: Path, aero: AeroChoice, overwrite: bool) -> Path | None:

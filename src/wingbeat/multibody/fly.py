@@ -20,7 +20,6 @@ import numpy as np
 from wingbeat.errors import InputError
 from wingbeat.liegroup import SO3, FloatArray
 from wingbeat.multibody.added_inertia import fly_added_mass
-from wingbeat.multibody.wingpair import wing_pair_coupling
 from wingbeat.multibody.dae import MultibodySystem
 from wingbeat.multibody.flycheckpoint import load_checkpoint, save_checkpoint
 from wingbeat.multibody.flygrid import Motion, OffGridError, StageGrid, WingMotion, relative_motion
@@ -37,6 +36,7 @@ from wingbeat.multibody.flyresult import FlightResult, summarize, trajectory_dat
 from wingbeat.multibody.flytrim import initial_state, periodic_initial_impulse, trimmed_initial_impulse
 from wingbeat.multibody.integrator import Record
 from wingbeat.multibody.joints import FixedJoint, Joint, PrescribedJoint
+from wingbeat.multibody.wingpair import flight_pair
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -93,10 +93,12 @@ class FreeFlight:
         Put the fluid's added inertia into the mass matrix (:mod:`.added_inertia`: the wings'
         strip-integrated BEM matrices, the body's spheroid) and leave the quasi-steady
         added-mass term out of the loads (default off; not with ``aero="full"``).
-    wing_interaction : bool
+    wing_interaction : bool, optional
         With the added inertia, also the added mass the two wings share (:mod:`.wingpair`: the
-        wing-wing blocks near the stroke reversals, their rate and configuration loads; default
-        on). Off: each body carries only its own block.
+        wing-wing blocks near the stroke reversals, their rate and configuration loads). None
+        (default): included when the wings stay apart, else left out and said so
+        (``pair_note``, the run's info); True: required (wings that pass through each other are
+        refused); False: each body carries only its own block.
 
     Attributes
     ----------
@@ -120,7 +122,7 @@ class FreeFlight:
         initial_attitude: Sequence[float] | FloatArray | None = None,
         coupled_stations: int = COUPLED_STATIONS,
         added_inertia: bool = False,
-        wing_interaction: bool = True,
+        wing_interaction: bool | None = None,
     ):
         if aero not in AERO_MODES:
             raise InputError("aero", f"must be one of {', '.join(AERO_MODES)}, got {aero!r}")
@@ -140,8 +142,9 @@ class FreeFlight:
         self.h = self.grid.h
         self.added_inertia = bool(added_inertia) or aero == "full-coupled"
         self.added_mass = fly_added_mass(case, config) if self.added_inertia else None
-        self.wing_interaction = self.added_inertia and bool(wing_interaction)
-        self.pair = wing_pair_coupling(case, config) if self.wing_interaction else None
+        self._pair_wanted = wing_interaction if self.added_inertia else False
+        self.pair, self.pair_note = flight_pair(case, config, self._pair_wanted)
+        self.wing_interaction = self.pair is not None
         self.bodies = fly_bodies(
             case.morphology, config, None if self.added_mass is None else self.added_mass.as_list()
         )
@@ -259,7 +262,7 @@ class FreeFlight:
             initial_attitude=SO3(self.R0).log(),
             coupled_stations=self.coupled_stations,
             added_inertia=True,
-            wing_interaction=self.wing_interaction,
+            wing_interaction=self._pair_wanted,
         )
 
     @staticmethod
@@ -308,6 +311,7 @@ class FreeFlight:
             "quasi_hover": self.loads.quasi_hover,
             **({"added_inertia": True} if self.added_inertia else {}),
             **({"wing_interaction": True} if self.wing_interaction else {}),
+            **({"wing_interaction_left_out": self.pair_note} if self.pair_note else {}),
             "initial_impulse": [float(v) for v in impulse],
         }
 

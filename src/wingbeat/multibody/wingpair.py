@@ -35,9 +35,11 @@ three bodies: the total impulse of bodies plus fluid is conserved, and the rho's
 bodies cancel on the fly as a whole (they load the joints, attracting or repelling the wings).
 
 **Tables.** The wings' motion relative to the body is prescribed and periodic, so M_int and
-its 18 pose derivatives (body, right wing, left wing; 6 directions each) are functions of the
-wingbeat phase: tabulated at ``samples`` times per wingbeat and interpolated by periodic cubic
-splines (dM_int/dt is the spline's derivative). At a sample each strip's ``dm_k`` and its six
+its 12 pose derivatives (6 directions per wing; the body's follow by invariance, :meth:`rho`)
+are functions of the wingbeat phase: tabulated at ``samples`` times per wingbeat, M_int by
+cubic Hermite interpolation with its node rates from the pose derivatives along the relative
+motion (so that its rate agrees with rho: the energy balance), the derivatives by periodic
+cubic splines. At a sample each strip's ``dm_k`` and its six
 derivatives in s_k come from the BEM (central differences); the pose derivatives then follow by
 central differences on the linearised ``dm_k`` (no further BEM). The 2D sections are the full
 model's thin ellipses with ``elements`` elements each (fewer than the own blocks' 300: the
@@ -63,12 +65,16 @@ from wingbeat.multibody.flymodel import FlyConfig, wing_relative_motion
 if TYPE_CHECKING:
     from wingbeat.case import Case
 
-__all__ = ["WingPairCoupling", "wing_pair_coupling"]
+__all__ = ["WingPairCoupling", "WingsOverlapError", "flight_pair", "wing_pair_coupling"]
 
 #: Sample times per wingbeat and BEM elements per section of the default tables.
 SAMPLES, ELEMENTS = 64, 96
 _EX = np.array([1.0, 0.0, 0.0])
 Pose = tuple[FloatArray, FloatArray]  # (R_rel, joint position) of a wing in body axes
+
+
+class WingsOverlapError(InputError):
+    """The two wings' sections pass through each other: the pair's added mass is not defined."""
 
 
 def _plane_pose(pose: Pose, r: float, left: bool) -> tuple[FloatArray, FloatArray]:
@@ -129,10 +135,10 @@ class _Strip:
             ci, si = math.cos(s[i + 2]), math.sin(s[i + 2])
             loc = (pts - s[i : i + 2]) @ np.array([[ci, -si], [si, ci]])  # ... in section i's frame
             if np.any(((loc[:, 0] - self.centre_x) / a) ** 2 + (loc[:, 1] / b) ** 2 < 1.0):
-                raise InputError(
+                raise WingsOverlapError(
                     "kinematics",
-                    f"the wings' sections at r = {self.r * 1e3:.3g} mm overlap at t = {t:.4g} s; the "
-                    "wing-wing added mass needs them apart (turn wing_interaction off)",
+                    f"the wings' sections at r = {self.r * 1e3:.3g} mm overlap at t = {t:.4g} s (the "
+                    "wings pass through each other); the wing-wing added mass needs them apart",
                 )
 
     def interaction(self, s: FloatArray) -> FloatArray:
@@ -172,18 +178,12 @@ class _Strip:
         return out
 
 
-def _moved(pose: Pose, direction: int, eps: float, body: bool) -> Pose:
-    """A wing's relative pose after ``exp(eps e_direction)`` applied to the wing (``H exp``) or
-    to the body (``exp(-eps e) H``), twists ordered (v, omega)."""
+def _moved(pose: Pose, direction: int, eps: float) -> Pose:
+    """A wing's relative pose after ``H exp(eps e_direction)`` (twists ordered (v, omega))."""
     R, p = pose
     e = np.zeros(3)
     e[direction % 3] = eps
-    if direction < 3:
-        return (R, p - e) if body else (R, p + R @ e)
-    if body:
-        E = exp_so3(-e)
-        return E @ R, E @ p
-    return R @ exp_so3(e), p
+    return (R, p + R @ e) if direction < 3 else (R @ exp_so3(e), p)
 
 
 class WingPairCoupling:
@@ -215,7 +215,7 @@ class WingPairCoupling:
         RR, RL = wing_relative_motion(ang, left=False)[0], wing_relative_motion(ang, left=True)[0]
         pR, pL = config.joint(0), config.joint(1)
         M = np.empty((len(t), 12, 12))
-        D = np.empty((len(t), 18, 12, 12))
+        D = np.empty((len(t), 12, 12, 12))
         for n in range(len(t)):
             M[n], D[n] = self._sample((RR[n], pR), (RL[n], pL), float(t[n]))
         # dM/dt at the samples from the pose derivatives along the wings' relative motion, so that
@@ -223,14 +223,14 @@ class WingPairCoupling:
         xi = np.zeros((len(t), 12))
         xi[:, 3:6] = wing_relative_motion(ang, left=False)[1]
         xi[:, 9:12] = wing_relative_motion(ang, left=True)[1]
-        dM = np.einsum("nd,ndab->nab", xi, D[:, 6:])
+        dM = np.einsum("nd,ndab->nab", xi, D)
         tt = np.append(t, self.period_s)
         self._M = CubicHermiteSpline(tt, np.concatenate([M, M[:1]]), np.concatenate([dM, dM[:1]]), axis=0)
-        self._D = CubicSpline(tt, np.concatenate([D[:, 6:], D[:1, 6:]]), bc_type="periodic", axis=0)
+        self._D = CubicSpline(tt, np.concatenate([D, D[:1]]), bc_type="periodic", axis=0)
         self._dM = self._M.derivative()
 
     def _sample(self, right: Pose, left: Pose, t: float) -> tuple[FloatArray, FloatArray]:
-        """M_int and its 18 pose derivatives at one configuration."""
+        """M_int and its 12 pose derivatives (right wing, left wing) at one configuration."""
         lins = []
         for st in self.strips:
             sR, _ = _plane_pose(right, st.r, False)
@@ -244,24 +244,15 @@ class WingPairCoupling:
             )
             return out
 
-        D = np.empty((18, 12, 12))
+        D = np.empty((12, 12, 12))
         scale = self.strips[-1].r
-        for d in range(18):
-            who, j = divmod(d, 6)
+        for d in range(12):
+            side, j = divmod(d, 6)
             eps = 1e-5 * (scale if j < 3 else 1.0)
-            if who == 0:
-                plus = total(_moved(right, j, eps, True), _moved(left, j, eps, True))
-                minus = total(_moved(right, j, -eps, True), _moved(left, j, -eps, True))
-            elif who == 1:
-                plus, minus = (
-                    total(_moved(right, j, eps, False), left),
-                    total(_moved(right, j, -eps, False), left),
-                )
+            if side == 0:
+                plus, minus = total(_moved(right, j, eps), left), total(_moved(right, j, -eps), left)
             else:
-                plus, minus = (
-                    total(right, _moved(left, j, eps, False)),
-                    total(right, _moved(left, j, -eps, False)),
-                )
+                plus, minus = total(right, _moved(left, j, eps)), total(right, _moved(left, j, -eps))
             D[d] = (plus - minus) / (2 * eps)
         return total(right, left), D
 
@@ -305,3 +296,21 @@ def wing_pair_coupling(
 ) -> WingPairCoupling:
     """:class:`WingPairCoupling`, built once per process for a case (its tables take seconds)."""
     return WingPairCoupling(case, config, samples, elements)
+
+
+def flight_pair(
+    case: Case, config: FlyConfig, wanted: bool | None
+) -> tuple[WingPairCoupling | None, str | None]:
+    """The pair coupling of a flight and, if it is left out, why.
+
+    ``wanted`` True: required (a wingbeat whose wings overlap is refused); None: included when
+    the wings stay apart, else left out with the reason returned (the caller says so); False: off.
+    """
+    if wanted is False:
+        return None, None
+    try:
+        return wing_pair_coupling(case, config), None
+    except WingsOverlapError as err:
+        if wanted:
+            raise
+        return None, f"wing-wing added mass left out: {err.message}"
