@@ -4,9 +4,9 @@
     python scripts/full_coupled_control.py [CASE] [STEPS_PER_CYCLE] [OUT_DIR] [--only LABEL]
 
 The controllers are the quasi-steady ones of ``scripts/flight_control_demo.py`` (trim and
-linearisation of the coupled quasi-steady model, the default attitude-first LQR with the latency
-of each experiment); the plant is the full-coupled fly, started from the quasi-steady trim with
-the plates at rest. Runs: the pitch kick of 40 deg (latency 10 ms, Whitehead et al. 2015) and the
+linearisation of the coupled quasi-steady model with the added inertia in the mass matrix, as
+the plant has it; the default attitude-first LQR with the latency of each experiment); the
+plant is the full-coupled fly, started from the quasi-steady trim with the plates at rest. Runs: the pitch kick of 40 deg (latency 10 ms, Whitehead et al. 2015) and the
 roll kick of 100 deg (latency 5 ms, Beatus et al. 2015) at wingbeat 3, 16 wingbeats, and a
 hover of 20 wingbeats; prints the recovery (time to enter and stay within 10 % of the kick for
 three wingbeats, :func:`wingbeat.multibody.controlmetrics.recovery`), the largest attitude error
@@ -49,7 +49,7 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
     case = load_case(name)
     T, R = case.kinematics.period_s, case.morphology.wing_length_m
-    trim = trim_hover(StroboscopicMap(case, steps_per_cycle=spc))
+    trim = trim_hover(StroboscopicMap(case, steps_per_cycle=spc, added_inertia=True))
     for label, latency, blend, kick_text, cycles in RUNS:
         if only is not None and label != only:
             continue
@@ -57,7 +57,10 @@ def main() -> None:
         if not path.exists():
             latency_s = T if latency is None else latency
             lin = linearise(
-                StroboscopicMap(case, steps_per_cycle=spc, latency_s=latency_s, blend_fraction=blend), trim
+                StroboscopicMap(
+                    case, steps_per_cycle=spc, latency_s=latency_s, blend_fraction=blend, added_inertia=True
+                ),
+                trim,
             )
             kicks = [parse_kick(kick_text)] if kick_text else []
             ctl = LQRController(design_lqr(lin, R), lin)

@@ -49,7 +49,6 @@ interaction converges faster; docs/free_flight.md gives the figures at two refin
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -216,6 +215,7 @@ class WingPairCoupling:
         pR, pL = config.joint(0), config.joint(1)
         M = np.empty((len(t), 12, 12))
         D = np.empty((len(t), 12, 12, 12))
+        self._memo: dict[tuple[float, ...], tuple[FloatArray, FloatArray, FloatArray]] = {}
         for n in range(len(t)):
             M[n], D[n] = self._sample((RR[n], pR), (RL[n], pL), float(t[n]))
         # dM/dt at the samples from the pose derivatives along the wings' relative motion, so that
@@ -228,14 +228,20 @@ class WingPairCoupling:
         self._M = CubicHermiteSpline(tt, np.concatenate([M, M[:1]]), np.concatenate([dM, dM[:1]]), axis=0)
         self._D = CubicSpline(tt, np.concatenate([D, D[:1]]), bc_type="periodic", axis=0)
         self._dM = self._M.derivative()
+        del self._memo
 
     def _sample(self, right: Pose, left: Pose, t: float) -> tuple[FloatArray, FloatArray]:
         """M_int and its 12 pose derivatives (right wing, left wing) at one configuration."""
         lins = []
-        for st in self.strips:
+        for k, st in enumerate(self.strips):
             sR, _ = _plane_pose(right, st.r, False)
             sL, _ = _plane_pose(left, st.r, True)
-            lins.append(st.linearised(np.concatenate([sR, sL]), t))
+            s0 = np.concatenate([sR, sL])
+            # a symmetric wingbeat repeats its plane configurations half a wingbeat later
+            key = (k, *np.round(s0 / np.array([st.chord, st.chord, 1.0] * 2), 10).tolist())
+            if key not in self._memo:
+                self._memo[key] = st.linearised(s0, t)
+            lins.append(self._memo[key])
 
         def total(r: Pose, lft: Pose) -> FloatArray:
             out: FloatArray = sum(
@@ -290,12 +296,20 @@ class WingPairCoupling:
         return out
 
 
-@lru_cache(maxsize=8)
+_TABLES: dict[tuple[str, FlyConfig, int, int], WingPairCoupling] = {}
+
+
 def wing_pair_coupling(
     case: Case, config: FlyConfig = FlyConfig(), samples: int = SAMPLES, elements: int = ELEMENTS
 ) -> WingPairCoupling:
-    """:class:`WingPairCoupling`, built once per process for a case (its tables take seconds)."""
-    return WingPairCoupling(case, config, samples, elements)
+    """:class:`WingPairCoupling`, built once per process for a case's content (its fingerprint:
+    the table takes seconds, and every flight of the same case and fly shares it)."""
+    key = (case.fingerprint(), config, int(samples), int(elements))
+    if key not in _TABLES:
+        if len(_TABLES) >= 8:
+            _TABLES.pop(next(iter(_TABLES)))
+        _TABLES[key] = WingPairCoupling(case, config, samples, elements)
+    return _TABLES[key]
 
 
 def flight_pair(
