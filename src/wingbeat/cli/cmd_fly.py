@@ -118,6 +118,7 @@ def fly(
     """Fly the case: trajectory.nc/.csv, summary.json and figures in --out (all checked first, saved whole)."""
     from wingbeat.cases import load_case
     from wingbeat.multibody.fly import FreeFlight
+    from wingbeat.progress import enabled as progress_enabled
 
     check_option("--cycles", cycles, "numerics.cycles")
     check_option("--steps-per-cycle", steps_per_cycle, "numerics.steps_per_cycle")
@@ -159,6 +160,10 @@ def fly(
                     added_inertia,
                 )
             else:
+                if wing_interaction is not False and progress_enabled():  # like the bars: on a terminal
+                    typer.echo(
+                        "tabulating the wing-wing added mass over the wingbeat (BEM, ~6 s) ...", err=True
+                    )
                 sim = FreeFlight(
                     c,
                     aero=aero.value,

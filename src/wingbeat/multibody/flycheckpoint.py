@@ -31,7 +31,7 @@ def _identity(flight: FreeFlight, n_steps: int) -> dict[str, str]:
     case = hashlib.sha256(flight.case.to_toml().encode()).hexdigest()
     settings = (
         f"{flight.aero}|{flight.steps_per_cycle}|{flight.fixed_body}|{flight.gravity.tolist()}|"
-        f"{flight.added_inertia}|{flight.coupled_stations}|{flight.R0.tobytes().hex()}"
+        f"{flight.added_inertia}|{flight.wing_interaction}|{flight.coupled_stations}|{flight.R0.tobytes().hex()}"
     )
     return {"case": case, "settings": settings, "steps": str(n_steps)}
 
