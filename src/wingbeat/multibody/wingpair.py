@@ -97,7 +97,7 @@ def _velocity_map(pose: Pose, r: float, c: FloatArray) -> FloatArray:
 
 
 def _rotated(m: FloatArray, theta: float) -> FloatArray:
-    """A section's 3x3 matrix (own frame, about its pivot) in a frame turned by ``-theta``."""
+    """The 3x3 matrix ``m`` of a section (own frame, about its pivot) turned by ``theta``, in the plane's axes."""
     c, s = math.cos(theta), math.sin(theta)
     Q = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     out: FloatArray = Q @ m @ Q.T
