@@ -31,12 +31,7 @@ from wingbeat.errors import InputError
 from wingbeat.liegroup import SO3, FloatArray
 from wingbeat.multibody.controlinputs import INPUTS, ControlledMotion, InputSchedule
 from wingbeat.multibody.fly import FreeFlight
-from wingbeat.multibody.flyloads import (
-    COUPLED_STATIONS,
-    CoupledQuasiSteadyLoads,
-    WingLoadTable,
-    qs_components,
-)
+from wingbeat.multibody.flyloads import COUPLED_STATIONS, CoupledQuasiSteadyLoads, WingLoadTable
 from wingbeat.multibody.flylockstep import LockstepFullLoads
 from wingbeat.multibody.flymodel import FlyConfig
 from wingbeat.multibody.flyresult import ControlRecord, FlightResult
@@ -264,8 +259,10 @@ class ClosedLoopFlight:
         if f.aero == "full-coupled":
             loads = LockstepFullLoads(f.case, motion, f.config, hover)
         else:
-            comps = qs_components(True) if f.added_inertia else None  # the added mass is in M then
-            loads = CoupledQuasiSteadyLoads(f.case, motion, f.config, f.coupled_stations, hover, comps)
+            assert isinstance(f.loads, CoupledQuasiSteadyLoads)  # its components: load_model's rule
+            loads = CoupledQuasiSteadyLoads(
+                f.case, motion, f.config, f.coupled_stations, hover, f.loads.components
+            )
         return schedule, motion, loads, f.build_system(motion, loads)
 
     def run(

@@ -265,10 +265,7 @@ class MultibodySystem:
             g = self.constraint_residuals(t, x, R)
             zeta = zeta - 2.0 * a * (C @ V.reshape(-1) - eta) - b * b * g
         A = np.zeros((n + self.m, n + self.m))
-        if self.coupling is not None:
-            A[:n, :n] = self.mass_matrix(t)
-        for i in range(self.k if self.coupling is None else 0):
-            A[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] = M[i]
+        A[:n, :n] = self.mass_matrix(t)
         A[:n, n:] = C.T
         A[n:, :n] = C
         sol = np.linalg.solve(A, np.concatenate([Q, zeta]))

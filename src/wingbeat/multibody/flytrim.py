@@ -56,28 +56,24 @@ def hover_fluid_impulse(flight: FreeFlight) -> FloatArray:
     """
     if flight.added_mass is None:
         return np.zeros(6)
-    out = np.zeros(6)
+    w = [flight.motion.sides[side][1] for side in (0, 1)]  # (2N, 3) angular velocities, wing axes
+    PL = np.zeros((flight.grid.size, 12))  # each wing's fluid momentum (p, l), wing axes
     for side, MA in enumerate(flight.added_mass.as_list()[1:]):
+        PL[:, 6 * side : 6 * side + 3] = w[side] @ MA[:3, 3:].T
+        PL[:, 6 * side + 3 : 6 * side + 6] = w[side] @ MA[3:, 3:].T
+    pair = flight.system.coupling
+    if pair is not None:  # the wing-wing blocks' share: M_int (V_R, V_L)
+        VW = np.zeros((flight.grid.size, 12))
+        VW[:, 3:6], VW[:, 9:12] = w
+        PL += np.einsum("nij,nj->ni", np.stack([pair.matrix(float(t)) for t in flight.grid.times()]), VW)
+    out = np.zeros(6)
+    for side in (0, 1):
         Rw = flight.R0 @ flight.motion.rotation(side)  # (2N, 3, 3) wing axes in space
-        w = flight.motion.sides[side][1]  # (2N, 3) its angular velocity, wing axes (body at rest)
-        p = np.einsum("nij,nj->ni", Rw, w @ MA[:3, 3:].T)
-        L = np.einsum("nij,nj->ni", Rw, w @ MA[3:, 3:].T)
+        p = np.einsum("nij,nj->ni", Rw, PL[:, 6 * side : 6 * side + 3])
+        L = np.einsum("nij,nj->ni", Rw, PL[:, 6 * side + 3 : 6 * side + 6])
         xj = flight.R0 @ flight.config.joint(side)
         out[:3] += p.mean(axis=0)
         out[3:] += (np.cross(xj, p) + L).mean(axis=0)
-    pair = flight.system.coupling
-    if pair is not None:  # the wing-wing blocks' share: M_int (V_R, V_L) with the body at rest
-        t = flight.grid.times()
-        VW = np.zeros((len(t), 12))
-        VW[:, 3:6], VW[:, 9:12] = flight.motion.sides[0][1], flight.motion.sides[1][1]
-        PL = np.einsum("nij,nj->ni", np.stack([pair.matrix(float(tt)) for tt in t]), VW)
-        for side in (0, 1):
-            Rw = flight.R0 @ flight.motion.rotation(side)
-            p = np.einsum("nij,nj->ni", Rw, PL[:, 6 * side : 6 * side + 3])
-            L = np.einsum("nij,nj->ni", Rw, PL[:, 6 * side + 3 : 6 * side + 6])
-            xj = flight.R0 @ flight.config.joint(side)
-            out[:3] += p.mean(axis=0)
-            out[3:] += (np.cross(xj, p) + L).mean(axis=0)
     return out
 
 

@@ -70,6 +70,7 @@ __all__ = ["WingPairCoupling", "WingsOverlapError", "flight_pair", "wing_pair_co
 SAMPLES, ELEMENTS = 64, 96
 _EX = np.array([1.0, 0.0, 0.0])
 Pose = tuple[FloatArray, FloatArray]  # (R_rel, joint position) of a wing in body axes
+_Linear = tuple[FloatArray, FloatArray, FloatArray]  # (s0, dm(s0), d dm / d s) of a strip pair
 
 
 class WingsOverlapError(InputError):
@@ -150,7 +151,7 @@ class _Strip:
         m[3:, 3:] -= _rotated(self.alone, s[5])
         return m
 
-    def linearised(self, s0: FloatArray, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    def linearised(self, s0: FloatArray, t: float) -> _Linear:
         """``(s0, dm(s0), d dm / d s_j (6, 6, 6))`` by central differences. ``dm`` does not change
         when both sections move together, so the right section's translations are minus the
         left's (9 BEM solutions, not 13)."""
@@ -164,7 +165,7 @@ class _Strip:
         dd[0], dd[1] = -dd[3], -dd[4]
         return s0, self.interaction(s0), dd
 
-    def matrix(self, lin: tuple[FloatArray, FloatArray, FloatArray], right: Pose, left: Pose) -> FloatArray:
+    def matrix(self, lin: _Linear, right: Pose, left: Pose) -> FloatArray:
         """``w J^T dm J`` (12, 12) at the wing poses, with ``dm`` linearised about ``lin``."""
         s0, dm0, dd = lin
         sR, cR = _plane_pose(right, self.r, False)
@@ -204,34 +205,36 @@ class WingPairCoupling:
             raise InputError("wing_interaction.elements", f"must be an integer >= 16, got {elements}")
         kin = case.kinematics
         self.period_s = kin.period_s
-        chords = case.morphology.chord(np.array([st.radius_m for st in wing_stations(case)]))
+        sts = wing_stations(case)
+        chords = case.morphology.chord(np.array([st.radius_m for st in sts]))
         self.strips = [
             _Strip(case, st.radius_m, st.width_m, float(ch), int(elements))
-            for st, ch in zip(wing_stations(case), chords, strict=True)
+            for st, ch in zip(sts, chords, strict=True)
         ]
         t = np.arange(int(samples)) * self.period_s / samples
         ang = kin.evaluate(t)
-        RR, RL = wing_relative_motion(ang, left=False)[0], wing_relative_motion(ang, left=True)[0]
+        (RR, wR, _), (RL, wL, _) = wing_relative_motion(ang, left=False), wing_relative_motion(ang, left=True)
         pR, pL = config.joint(0), config.joint(1)
         M = np.empty((len(t), 12, 12))
         D = np.empty((len(t), 12, 12, 12))
-        self._memo: dict[tuple[float, ...], tuple[FloatArray, FloatArray, FloatArray]] = {}
+        memo: dict[tuple[float, ...], _Linear] = {}
         for n in range(len(t)):
-            M[n], D[n] = self._sample((RR[n], pR), (RL[n], pL), float(t[n]))
+            M[n], D[n] = self._sample((RR[n], pR), (RL[n], pL), float(t[n]), memo)
         # dM/dt at the samples from the pose derivatives along the wings' relative motion, so that
         # the rate of the interpolated M agrees with rho (the energy balance)
         xi = np.zeros((len(t), 12))
-        xi[:, 3:6] = wing_relative_motion(ang, left=False)[1]
-        xi[:, 9:12] = wing_relative_motion(ang, left=True)[1]
+        xi[:, 3:6], xi[:, 9:12] = wR, wL
         dM = np.einsum("nd,ndab->nab", xi, D)
         tt = np.append(t, self.period_s)
         self._M = CubicHermiteSpline(tt, np.concatenate([M, M[:1]]), np.concatenate([dM, dM[:1]]), axis=0)
         self._D = CubicSpline(tt, np.concatenate([D, D[:1]]), bc_type="periodic", axis=0)
         self._dM = self._M.derivative()
-        del self._memo
 
-    def _sample(self, right: Pose, left: Pose, t: float) -> tuple[FloatArray, FloatArray]:
-        """M_int and its 12 pose derivatives (right wing, left wing) at one configuration."""
+    def _sample(
+        self, right: Pose, left: Pose, t: float, memo: dict[tuple[float, ...], _Linear]
+    ) -> tuple[FloatArray, FloatArray]:
+        """M_int and its 12 pose derivatives (right wing, left wing) at one configuration
+        (``memo``: the strips' linearisations by plane configuration, shared by the samples)."""
         lins = []
         for k, st in enumerate(self.strips):
             sR, _ = _plane_pose(right, st.r, False)
@@ -239,9 +242,9 @@ class WingPairCoupling:
             s0 = np.concatenate([sR, sL])
             # a symmetric wingbeat repeats its plane configurations half a wingbeat later
             key = (k, *np.round(s0 / np.array([st.chord, st.chord, 1.0] * 2), 10).tolist())
-            if key not in self._memo:
-                self._memo[key] = st.linearised(s0, t)
-            lins.append(self._memo[key])
+            if key not in memo:
+                memo[key] = st.linearised(s0, t)
+            lins.append(memo[key])
 
         def total(r: Pose, lft: Pose) -> FloatArray:
             out: FloatArray = sum(
