@@ -273,6 +273,16 @@ class ControlSpec(_Strict):
         "attitude",
         description="LQR weights: attitude first (recovers large kicks) or hover (a tight station keeper)",
     )
+    lqr_integral_wingbeats: float | None = Field(
+        None,
+        gt=0,
+        le=1e5,
+        description="LQR integral action on position and heading: each error sum's maximum is "
+        "this many wingbeats of its error's maximum; omitted: none",
+    )
+    tethered_wingbeats: int = Field(
+        0, ge=0, le=1000, description="the body held on its trimmed orbit this many wingbeats, then released"
+    )
     pi: PIGainsSpec = PIGainsSpec()
 
 

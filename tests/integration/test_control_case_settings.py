@@ -69,6 +69,8 @@ def test_case_control_settings_reach_the_pi_controller_and_the_cli_overrides_the
         ({"limit_deg": 90}, "control.limit_deg"),
         ({"pi": {"roll_ki": -0.1}}, "control.pi.roll_ki"),
         ({"pi": {"twist_kp": 1}}, "control.pi.twist_kp"),
+        ({"lqr_integral_wingbeats": 0}, "control.lqr_integral_wingbeats"),
+        ({"tethered_wingbeats": -1}, "control.tethered_wingbeats"),
     ],
 )
 def test_bad_control_settings_name_the_field(control, field):

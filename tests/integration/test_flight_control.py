@@ -10,6 +10,7 @@ from typer.testing import CliRunner
 
 from wingbeat.cases import load_case
 from wingbeat.cli import app
+from wingbeat.errors import InputError
 from wingbeat.multibody.closedloop import ClosedLoopFlight, parse_kick
 from wingbeat.multibody.controllers import (
     LQRController,
@@ -26,6 +27,7 @@ from wingbeat.multibody.linearise import (
     LATERAL,
     LONGITUDINAL,
     StroboscopicMap,
+    from_vector,
     linearise,
     to_vector,
     trim_hover,
@@ -201,6 +203,11 @@ def test_cli_pi_gains_and_latency_refusals(tmp_path):
         (["--control", "pi", "--pi-gains", "roll=-1,2"], "roll_kp_s"),
         (["--control", "lqr", "--pi-gains", "roll=1,2"], "--control pi"),
         (["--control", "lqr", "--latency-ms", "-5"], "--latency-ms"),
+        (["--control", "pi", "--lqr-integral", "5"], "--control lqr"),
+        (["--control", "lqr", "--lqr-integral", "0"], "(0, 1e5]"),
+        (["--tethered", "1"], "--control pi or lqr"),
+        (["--control", "lqr", "--cycles", "3", "--tethered", "3"], "[0, 2]"),
+        (["--control", "lqr", "--tethered", "2", "--perturb", "pitch:5deg@cycle1"], "release"),
     ):
         res = CliRunner().invoke(app, base + extra)
         assert res.exit_code == 2 and word in res.output and "Traceback" not in res.output, (
@@ -234,3 +241,66 @@ def test_attitude_first_lqr_recovers_the_40_deg_pitch_kick_that_the_hover_weight
     )
     roll = recovery(r, kick).recovery_s
     assert roll is not None and roll < 10 * T
+
+
+def test_integral_action_leaves_no_steady_error_under_a_constant_disturbance(lin):
+    """Linear loop: a constant disturbance (a load the design lacks: here the state change of a
+    constant 1 mrad amplitude and stroke-offset error) leaves a steady height and fore-aft error
+    without integral action, and none with it (x, y, z and yaw summed, one per input)."""
+    from wingbeat.multibody.controllers import INTEGRATED, augmented_system
+
+    _, L = lin
+    d12 = L.B @ np.array([1e-3, 0.0, 0.0, 1e-3])
+    steady = {}
+    for integ in (None, 5.0):
+        K = design_lqr(L, R_WING, weighting=LQRWeighting.HOVER, integral_wingbeats=integ)
+        assert np.abs(closed_loop_eigenvalues(L, K)).max() < 1.0
+        Aa, Ba = augmented_system(L, integ is not None)
+        M = Aa - Ba @ K
+        d = np.zeros(Aa.shape[0])
+        d[:12] = d12
+        steady[integ] = np.linalg.solve(np.eye(len(d)) - M, d)[:12]
+    pos = list(INTEGRATED[:3])
+    assert np.abs(steady[None][pos]).max() > 1e-3 * R_WING  # a steady offset without the sums
+    assert np.abs(steady[5.0][list(INTEGRATED)]).max() < 1e-9 * np.abs(steady[None][pos]).max()
+
+
+def test_integral_action_holds_position_on_a_plant_the_design_does_not_know(lin):
+    """Nonlinear: designed on the plant without the added inertia in the mass matrix, flown on the
+    plant with it (another trim: amplitude -3.4e-3 rad against -0.024, docs/flight_control.md).
+    The hover-weighted LQR leaves the fly about 0.056 wing lengths low; with the sums of the
+    errors (5 wingbeats) it returns to the trim point."""
+    _, L = lin
+    low = {}
+    for integ in (None, 5.0):
+        K = design_lqr(L, R_WING, weighting=LQRWeighting.HOVER, integral_wingbeats=integ)
+        ctl = LQRController(K, L)
+        r = ClosedLoopFlight(CASE, ctl, latency_s=T, steps_per_cycle=SPC, added_inertia=True).run(
+            30, start=L.trim.start()
+        )
+        low[integ] = abs(r.body_position[-1, 2] - r.body_position[0, 2]) / R_WING
+        if integ is not None:
+            assert "controller_sum_z_m" in r.dataset()
+    assert low[None] > 0.03
+    assert low[5.0] < 0.1 * low[None]
+
+
+def test_tethered_start_holds_the_trim_orbit_then_releases(lin):
+    smap, L = lin
+    fl = ClosedLoopFlight(CASE, LQRController(design_lqr(L, R_WING), L), latency_s=T, steps_per_cycle=SPC)
+    path = fl.orbit(L.trim.start())
+    r = fl.run(3, start=L.trim.start(), tethered_cycles=2)
+    # held: on the orbit (an independent QS run of one wingbeat) at every step of the tether
+    for i in range(2 * SPC + 1):
+        b = path[i % SPC]
+        assert np.abs(r.body_position[i] - b.position_m).max() < 1e-12
+        assert np.abs(r.body_velocity[i] - b.velocity_m_s).max() < 1e-12
+    assert r.control.sample_t[0] == pytest.approx(2 * T)  # the controller starts at the release
+    assert r.info["tethered_cycles"] == 2
+    with pytest.raises(InputError, match="tether"):
+        ClosedLoopFlight(CASE, kicks=[parse_kick("pitch:5deg@cycle1")], steps_per_cycle=SPC).run(
+            3, start=L.trim.start(), tethered_cycles=2
+        )
+    with pytest.raises(InputError, match="periodic hover"):  # a start that is not a trim
+        kicked = (from_vector(to_vector(L.trim.body, L.trim.body) + 1e-3, L.trim.body), L.trim.inputs)
+        fl.run(3, start=kicked, tethered_cycles=1)

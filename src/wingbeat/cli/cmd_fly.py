@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from enum import Enum
 from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -20,6 +19,15 @@ import typer
 from wingbeat.bounds import check_option
 from wingbeat.cases import case_label, case_owner
 from wingbeat.cli import app, guarded
+from wingbeat.cli.control_options import (
+    AeroChoice,
+    ControlChoice,
+    check_control,
+    check_integral,
+    check_tether,
+    check_weighting,
+    parse_pi_gains,
+)
 from wingbeat.errors import InputError
 from wingbeat.guards import preflight_fly
 from wingbeat.io.outdir import FLY_CHECKPOINT, check_out_dir, default_out
@@ -29,20 +37,6 @@ if TYPE_CHECKING:
     from wingbeat.case import Case
     from wingbeat.multibody.closedloop import Controller, Kick
     from wingbeat.multibody.flyresult import FlightResult
-
-
-class ControlChoice(str, Enum):
-    none = "none"
-    pi = "pi"
-    lqr = "lqr"
-
-
-class AeroChoice(str, Enum):
-    quasi_steady = "quasi-steady"
-    quasi_steady_coupled = "quasi-steady-coupled"
-    full = "full"
-    full_coupled = "full-coupled"
-    off = "off"
 
 
 @app.command("fly")
@@ -106,6 +100,19 @@ def fly(
     blend: float | None = typer.Option(
         None, "--blend", help="input blend duration in wingbeats, (0, 1] (default: control.blend_wingbeats)"
     ),
+    lqr_integral: float | None = typer.Option(
+        None,
+        "--lqr-integral",
+        help="with --control lqr: integral action on position and heading, each error sum's "
+        "maximum that many wingbeats of its error's (e.g. 5); default the case's "
+        "control.lqr_integral_wingbeats (none)",
+    ),
+    tethered: int | None = typer.Option(
+        None,
+        "--tethered",
+        help="hold the body on its trimmed orbit for the first N wingbeats, then release it "
+        "(the full model's wake builds meanwhile); default the case's control.tethered_wingbeats (0)",
+    ),
     pi_gains: list[str] = typer.Option(
         [],
         "--pi-gains",
@@ -136,9 +143,13 @@ def fly(
         compiling_note(lambda text: typer.echo(text, err=True))
     latency_ms = c.control.latency_ms if latency_ms is None else latency_ms
     blend = c.control.blend_wingbeats if blend is None else blend
-    kicks = _check_control(aero, fixed_body, perturb, blend, latency_ms) if closed else []
-    gains = c.control.pi.overrides() | _parse_pi_gains(pi_gains, control)
-    weighting = _check_weighting(lqr_weighting, control, c.control.lqr_weighting)
+    kicks = check_control(aero, fixed_body, perturb, blend, latency_ms) if closed else []
+    gains = c.control.pi.overrides() | parse_pi_gains(pi_gains, control)
+    weighting = check_weighting(lqr_weighting, control, c.control.lqr_weighting)
+    integral = check_integral(lqr_integral, control, c.control.lqr_integral_wingbeats)
+    if tethered and not closed:
+        raise InputError("--tethered", "needs --control pi or lqr")
+    tether = check_tether(tethered, cycles, kicks, c.control.tethered_wingbeats) if closed else 0
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # a divergence is reported by the save, once
         tick, close = step_callback("fly", "step")
@@ -155,7 +166,7 @@ def fly(
                     cycles,
                     tick,
                     gains,
-                    weighting,
+                    (weighting, integral, tether),
                     aero.value,
                     added_inertia,
                 )
@@ -225,71 +236,6 @@ def _checkpoint(out_dir: Path, aero: AeroChoice, overwrite: bool) -> Path | None
     return path
 
 
-def _check_control(
-    aero: AeroChoice, fixed_body: bool, perturb: list[str], blend: float, latency_ms: float | None
-) -> list[Kick]:
-    """The kicks of --perturb; one-line errors unless control can run (coupled QS loads, free body)."""
-    from wingbeat.multibody.closedloop import parse_kick
-
-    kicks = [parse_kick(p) for p in perturb]
-    if aero not in (AeroChoice.quasi_steady_coupled, AeroChoice.full_coupled) or fixed_body:
-        raise InputError(
-            "--control", "--control and --perturb need --aero quasi-steady-coupled or full-coupled, free body"
-        )
-    if not 0 < blend <= 1:
-        raise InputError("--blend", f"must be in (0, 1] wingbeats, got {blend}")
-    if latency_ms is not None and not (np.isfinite(latency_ms) and latency_ms >= 0):
-        raise InputError("--latency-ms", f"must be a finite latency >= 0 ms, got {latency_ms}")
-    return kicks
-
-
-_GAIN_FIELDS = {
-    "pitch": ("pitch_kp_s", "pitch_ki", "pitch_kv_s_per_m"),
-    "roll": ("roll_kp_s", "roll_ki", "roll_kv_s_per_m"),
-    "yaw": ("yaw_kp_s", "yaw_ki"),
-    "height": ("height_kp_s_per_m", "height_ki_per_m"),
-}
-
-
-def _check_weighting(text: str | None, control: ControlChoice, default: str) -> str:
-    """``--lqr-weighting`` (only with --control lqr), else the case's."""
-    from wingbeat.multibody.controllers import LQRWeighting
-
-    if text is None:
-        return default
-    if control is not ControlChoice.lqr:
-        raise InputError("--lqr-weighting", "needs --control lqr")
-    allowed = [w.value for w in LQRWeighting]
-    if text not in allowed:
-        raise InputError("--lqr-weighting", f"must be one of {', '.join(allowed)}, got {text!r}")
-    return text
-
-
-def _parse_pi_gains(texts: list[str], control: ControlChoice) -> dict[str, float]:
-    """``--pi-gains CHANNEL=KP,KI[,KV]`` -> PIGains field overrides (checked by PIGains too)."""
-    from wingbeat.multibody.controllers import PIGains
-
-    if texts and control is not ControlChoice.pi:
-        raise InputError("--pi-gains", "needs --control pi")
-    out: dict[str, float] = {}
-    for text in texts:
-        name, _, vals = text.partition("=")
-        fields = _GAIN_FIELDS.get(name.strip())
-        if fields is None:
-            raise InputError("--pi-gains", f"channel must be one of {', '.join(_GAIN_FIELDS)}, got {text!r}")
-        parts = vals.split(",")
-        if not 2 <= len(parts) <= len(fields):
-            raise InputError(
-                "--pi-gains", f"{name}= takes {2}..{len(fields)} numbers (KP,KI[,KV]), got {text!r}"
-            )
-        try:
-            out |= {f: float(v) for f, v in zip(fields, parts, strict=False)}
-        except ValueError:
-            raise InputError("--pi-gains", f"not a number in {text!r}") from None
-    PIGains(**out)  # one-line error on a negative or non-finite gain
-    return out
-
-
 def _report(c: Case, result: FlightResult, cycles: int, aero: str, gravity: bool, fixed_body: bool) -> None:
     """The run's summary on screen."""
     summary = result.summary()
@@ -320,19 +266,21 @@ def _closed_loop(
     cycles: int,
     tick: Callable[[int, int], object],
     gains: dict[str, float],
-    weighting: str,
+    lqr: tuple[str, float | None, int],
     aero: str = "quasi-steady-coupled",
     added_inertia: bool = False,
 ) -> FlightResult:
     """Trim and linearise (for pi/lqr), design the controller (PI: :func:`.pidesign.design_pi`,
     then the ``gains`` overrides: the case's ``[control.pi]``, then ``--pi-gains``; inputs limited
-    to the case's ``control.limit_deg``), fly from the trim (or, without a controller, from the
-    uncontrolled trimmed start) with the kicks."""
+    to the case's ``control.limit_deg``; LQR: ``lqr`` = (weighting, integral wingbeats or None,
+    tethered wingbeats)), fly from the trim (or, without a controller, from the uncontrolled
+    trimmed start) with the kicks, tethered on the trim's orbit for the first wingbeats."""
     from wingbeat.multibody.closedloop import ClosedLoopFlight
     from wingbeat.multibody.controllers import LQRController, LQRWeighting, PIController, PIGains, design_lqr
     from wingbeat.multibody.linearise import StroboscopicMap, linearise, trim_hover
     from wingbeat.multibody.pidesign import design_pi
 
+    weighting, integral, tether = lqr
     ctl: Controller | None = None
     start = None
     limit = np.radians(case.control.limit_deg)
@@ -350,7 +298,12 @@ def _closed_loop(
         trim = trim_hover(smap)
         lin = linearise(smap, trim)
         if control == "lqr":
-            K = design_lqr(lin, case.morphology.wing_length_m, weighting=LQRWeighting(weighting))
+            K = design_lqr(
+                lin,
+                case.morphology.wing_length_m,
+                weighting=LQRWeighting(weighting),
+                integral_wingbeats=integral,
+            )
             ctl = LQRController(K, lin, limit_rad=limit, weighting=weighting)
         else:
             designed = design_pi(lin).gains
@@ -366,7 +319,9 @@ def _closed_loop(
         aero=aero,
         added_inertia=added_inertia,
     )
-    return flight.run(cycles, start=start, progress=tick)
+    if tether and start is None:
+        raise InputError("--tethered", "needs --control pi or lqr (the tether holds the trimmed orbit)")
+    return flight.run(cycles, start=start, progress=tick, tethered_cycles=tether)
 
 
 def _figures(

@@ -21,7 +21,7 @@ import math
 import re
 import time as _time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
@@ -265,20 +265,75 @@ class ClosedLoopFlight:
             )
         return schedule, motion, loads, f.build_system(motion, loads)
 
+    def orbit(self, start: tuple[BodyState, ArrayLike]) -> list[BodyState]:
+        """The main body's state at every step of one wingbeat from ``start``, its inputs held,
+        on the coupled quasi-steady plant (with the added inertia in the mass matrix if this
+        plant has it; the full-coupled fly's stand-in): the path of a tethered start. Refused
+        unless it closes on itself (``start`` a trimmed hover, :class:`~.linearise.HoverTrim`)."""
+        f = self.flight
+        qs = ClosedLoopFlight(
+            f.case,
+            steps_per_cycle=f.steps_per_cycle,
+            coupled_stations=f.coupled_stations,
+            config=f.config,
+            gravity=bool(f.gravity[2] != 0.0),
+            added_inertia=f.added_inertia,
+        )
+        r = qs.run(1, start=start)
+        Rm = SO3.from_quaternion(r.body_quaternion).matrix
+        path = [
+            BodyState(0, float(r.t[i]), r.body_position[i], Rm[i], r.body_velocity[i], r.body_omega[i])
+            for i in range(len(r.t))
+        ]
+        a, b = path[0], path[-1]
+        L, T = float(f.case.morphology.wing_length_m), self.period_s
+        gap = max(
+            float(np.abs(b.position_m - a.position_m).max()) / L,
+            float(np.linalg.norm(SO3(a.attitude.T @ b.attitude).log())),
+            float(np.abs(b.velocity_m_s - a.velocity_m_s).max()) * T / L,
+            float(np.abs(b.omega_rad_s - a.omega_rad_s).max()) * T,
+        )
+        if gap > 1e-6:
+            raise InputError(
+                "tethered_cycles",
+                f"the start is not a periodic hover (its wingbeat misses closing by {gap:.2g} of the scales; allowed 1e-6): start from a trim",
+            )
+        return path[:-1]
+
     def run(
         self,
         cycles: int,
         start: tuple[BodyState, ArrayLike] | None = None,
         progress: Callable[[int, int], object] | None = None,
+        tethered_cycles: int = 0,
     ) -> FlightResult:
         """Fly ``cycles`` wingbeats; the :class:`FlightResult` carries a :class:`ControlRecord`.
 
         ``start``: ``(body state at t = 0, initial inputs)``, e.g. a trimmed hover
         (:class:`~.linearise.HoverTrim`); default the uncontrolled flight's trimmed start with
         zero inputs.
+
+        ``tethered_cycles``: for the first that many wingbeats (part of ``cycles``) the body is
+        held on the quasi-steady trimmed orbit of ``start`` (:meth:`orbit`), the inputs at their
+        start values and the controller not called, then released at the orbit's start. The
+        full model's plates, which start from rest, build their wake meanwhile, so the released
+        body meets a developed wake, not the starting vortices (docs/flight_control.md).
         """
         if int(cycles) != cycles or cycles < 1:
             raise InputError("cycles", f"must be an integer >= 1, got {cycles}")
+        W = int(tethered_cycles)
+        if W != tethered_cycles or not 0 <= W < cycles:
+            raise InputError(
+                "tethered_cycles", f"must be an integer in [0, {int(cycles) - 1}], got {tethered_cycles}"
+            )
+        if W and start is None:
+            raise InputError("tethered_cycles", "a tethered start needs start=(trimmed body, inputs)")
+        early = [k for k in self.kicks if k.cycle < W]
+        if early:
+            raise InputError(
+                "perturb", f"kick at wingbeat {early[0].cycle} falls in the tether (first {W} wingbeats)"
+            )
+        path = self.orbit(start) if W and start is not None else []
         f = self.flight
         wall = _time.perf_counter()
         u0 = np.zeros(len(INPUTS)) if start is None else np.asarray(start[1], dtype=float)
@@ -309,7 +364,10 @@ class ClosedLoopFlight:
         def post(t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> State:
             st = system.project(t, x, R, V)
             i = round(t / h)
-            return sample(i // N, t, st) if i % N == 0 and i < n else st
+            if i <= W * N and path:  # tethered: back on the orbit (at i = W N its start)
+                b = path[i % N]
+                st = fly_state(f, system, motion, t, replace(b, t_s=t))
+            return sample(i // N, t, st) if i % N == 0 and W * N <= i < n else st
 
         if start is None:
             Pi = f.start_impulse()
@@ -320,12 +378,12 @@ class ClosedLoopFlight:
         start_plates = getattr(loads, "start", None)
         if start_plates is not None:  # lockstep loads: plates at rest for a run of n steps
             start_plates(n * h)
-        st0 = sample(0, 0.0, st0)
+        st0 = st0 if W else sample(0, 0.0, st0)
         out, record = f.recorder(system, loads, n, progress)
         integrate(system.accelerations, 0.0, *st0, h, n, post_step=post, record=record)
         result = f.result(out, cycles, _time.perf_counter() - wall, Pi, motion=motion)
         result.control = ControlRecord.of(result.t, schedule, samples, self.kicks)
-        result.info.update(self._info())
+        result.info.update(self._info(), tethered_cycles=W)
         return result
 
     def _info(self) -> dict[str, object]:
@@ -335,6 +393,11 @@ class ClosedLoopFlight:
         weighting = getattr(ctl, "weighting", "")
         return {
             **({"lqr_weighting": weighting} if weighting else {}),
+            **(
+                {"lqr_integral_action": getattr(ctl, "sums", None) is not None}
+                if hasattr(ctl, "sums")
+                else {}
+            ),
             **({"pi_gains": dict(gains.__dict__)} if gains is not None else {}),
             **({"input_limit_deg": math.degrees(limit)} if limit is not None else {}),
             "control": type(ctl).__name__ if ctl is not None else "none",

@@ -16,7 +16,12 @@ trim attitude in body axes, velocity, body rates).
   here are ours**, chosen by :func:`.pidesign.design_pi` (documented rule), so recovery times are
   predictions, not fits.
 * :class:`LQRController` — discrete LQR on the stroboscopic map with the latency in the
-  model (:func:`augmented_system`: the state augmented with the inputs still in the pipeline).
+  model (:func:`augmented_system`: the state augmented with the inputs still in the pipeline),
+  optionally with integral action on position and heading (``design_lqr(...,
+  integral_wingbeats=...)``): four more states, the sums over the wingbeats of the x, y, z and
+  yaw errors, one per input. A constant load the design's model lacks (the full model's mean
+  force and moment against the quasi-steady ones it was designed on) then leaves no steady
+  position or heading error; without them it leaves one (tested on the linear loop).
 """
 
 from __future__ import annotations
@@ -35,6 +40,7 @@ from wingbeat.multibody.controlinputs import INPUTS
 from wingbeat.multibody.linearise import HoverTrim, Linearisation, to_vector
 
 __all__ = [
+    "INTEGRATED",
     "LQRController",
     "LQRWeighting",
     "PIController",
@@ -51,6 +57,10 @@ _NU = len(INPUTS)
 CHANNELS = {"pitch": (0, 4, 10), "roll": (1, 3, 9), "yaw": (2, 5, 11), "height": (3, 2, 8)}
 #: The velocity state (vx, vy) of the optional velocity term of the pitch and roll channels.
 VELOCITY = {"pitch": 6, "roll": 7}
+#: The state components (x, y, z, yaw) whose sums over the wingbeats the integral action feeds
+#: back: one per input, so that a constant disturbance has a steady state with all four at zero
+#: (pitch and roll settle where the forces balance, as a helicopter's do).
+INTEGRATED = (0, 1, 2, 5)
 
 
 @dataclass(frozen=True)
@@ -101,11 +111,13 @@ def pi_matrix(gains: PIGains, lin: Linearisation) -> FloatArray:
     return G
 
 
-def augmented_system(lin: Linearisation) -> tuple[FloatArray, FloatArray]:
-    """``(Aa, Ba)`` of the map with the latency: state ``(z_k, du_{k-1}, ..., du_{k-m-1})``.
+def augmented_system(lin: Linearisation, integral: bool = False) -> tuple[FloatArray, FloatArray]:
+    """``(Aa, Ba)`` of the map with the latency: state ``(z_k, du_{k-1}, ..., du_{k-m-1})``,
+    and with ``integral`` the sums ``w_k`` of the :data:`INTEGRATED` errors after them.
 
     With the latency ``(m + phi) T`` the input issued at ``t_k`` blends in from ``t_{k+m} +
-    phi T``, so ``z_{k+1} = A z_k + P du_{k-m-1} + Q du_{k-m}`` (P, Q taken at phase phi).
+    phi T``, so ``z_{k+1} = A z_k + P du_{k-m-1} + Q du_{k-m}`` (P, Q taken at phase phi);
+    ``w_{k+1} = w_k + C z_k`` (C picks x, y, z, yaw).
     """
     m = lin.delay_wingbeats
     d = m + 1
@@ -122,7 +134,25 @@ def augmented_system(lin: Linearisation) -> tuple[FloatArray, FloatArray]:
     Ba[reg[0]] = np.eye(_NU)
     for i in range(1, d):
         Aa[reg[i], reg[i - 1]] = np.eye(_NU)
-    return Aa, Ba
+    if not integral:
+        return Aa, Ba
+    k = len(INTEGRATED)
+    Ai = np.zeros((n + k, n + k))
+    Ai[:n, :n] = Aa
+    Ai[n:, n:] = np.eye(k)
+    Ai[np.arange(n, n + k), list(INTEGRATED)] = 1.0
+    return Ai, np.vstack([Ba, np.zeros((k, _NU))])
+
+
+def _has_integral(lin: Linearisation, K: FloatArray) -> bool:
+    """Whether the gain ``K`` acts on the integral states too (its width tells)."""
+    base = 12 + (lin.delay_wingbeats + 1) * _NU
+    if K.shape[1] not in (12, base, base + len(INTEGRATED)):
+        raise InputError(
+            "K",
+            f"a gain on this linearisation has 12, {base} or {base + len(INTEGRATED)} columns, got {K.shape[1]}",
+        )
+    return bool(K.shape[1] == base + len(INTEGRATED))
 
 
 def closed_loop_eigenvalues(
@@ -131,7 +161,7 @@ def closed_loop_eigenvalues(
     """Eigenvalues of ``Aa - Ba K`` (K on z only (4, 12) or on the augmented state); the state
     components ``drop`` (e.g. (0, 1): horizontal position, which a PI law does not feed back
     and nothing depends on) are left out."""
-    Aa, Ba = augmented_system(lin)
+    Aa, Ba = augmented_system(lin, _has_integral(lin, K))
     Kf = np.zeros((_NU, Aa.shape[0]))
     Kf[:, : K.shape[1]] = K
     M = Aa - Ba @ Kf
@@ -208,18 +238,28 @@ def design_lqr(
     wing_length_m: float,
     weights: dict[str, float] | None = None,
     weighting: LQRWeighting = LQRWeighting.ATTITUDE,
+    integral_wingbeats: float | None = None,
 ) -> FloatArray:
     """LQR gain (4, 12 + 4 (m + 1)) on :func:`augmented_system`, Bryson's rule: cost
     ``sum (z_i / zmax_i)^2 + sum (du / umax)^2`` with the maxima of ``weighting``
     (:class:`LQRWeighting`); ``weights`` overrides them (position_m, attitude_rad, velocity_m_s,
-    rate_rad_s, input_rad)."""
+    rate_rad_s, input_rad). ``integral_wingbeats`` adds integral action (4 more columns): the
+    maximum of each sum is its component's maximum times that many wingbeats (larger: slower
+    integral action)."""
     from scipy.linalg import solve_discrete_are
 
+    if integral_wingbeats is not None and not (0 < integral_wingbeats < 1e6):
+        raise InputError(
+            "control.integral_wingbeats", f"must be in (0, 1e6) wingbeats, got {integral_wingbeats}"
+        )
     w = lqr_maxima(weighting, wing_length_m, lin.period_s) | (weights or {})
-    Aa, Ba = augmented_system(lin)
+    Aa, Ba = augmented_system(lin, integral_wingbeats is not None)
     zmax = np.repeat([w["position_m"], w["attitude_rad"], w["velocity_m_s"], w["rate_rad_s"]], 3)
     Qd = np.zeros(Aa.shape)
     Qd[:12, :12] = np.diag(1.0 / zmax**2)
+    if integral_wingbeats is not None:
+        k = len(INTEGRATED)
+        Qd[-k:, -k:] = np.diag(1.0 / (integral_wingbeats * zmax[list(INTEGRATED)]) ** 2)
     Rd = np.eye(_NU) / w["input_rad"] ** 2
     X = solve_discrete_are(Aa, Ba, Qd, Rd)
     K: FloatArray = np.linalg.solve(Rd + Ba.T @ X @ Ba, Ba.T @ X @ Aa)
@@ -228,8 +268,9 @@ def design_lqr(
 
 @dataclass
 class LQRController:
-    """``du_k = -K (z_k, du_{k-1}, ..., du_{k-m-1})`` about the trim of ``lin``; it remembers the
-    inputs it issued (after the limit), which are still on their way through the latency."""
+    """``du_k = -K (z_k, du_{k-1}, ..., du_{k-m-1}[, w_k])`` about the trim of ``lin``; it
+    remembers the inputs it issued (after the limit), which are still on their way through the
+    latency, and, if ``K`` has integral action, the sums ``w_k`` of the x, y, z and yaw errors."""
 
     K: FloatArray
     lin: Linearisation
@@ -239,18 +280,27 @@ class LQRController:
     def __post_init__(self) -> None:
         self.trim: HoverTrim = self.lin.trim
         self.register = np.zeros((self.lin.delay_wingbeats + 1) * _NU)
+        self.sums: FloatArray | None = np.zeros(len(INTEGRATED)) if _has_integral(self.lin, self.K) else None
 
     def __call__(self, state: BodyState) -> FloatArray:
         z = to_vector(state, self.trim.body) - to_vector(self.trim.body, self.trim.body)
-        du = _limit(-(self.K @ np.concatenate([z, self.register])), self.limit_rad)
+        xa = np.concatenate([z, self.register] + ([] if self.sums is None else [self.sums]))
+        du = _limit(-(self.K @ xa), self.limit_rad)
         self.register = np.concatenate([du, self.register[:-_NU]])
+        if self.sums is not None:
+            self.sums = self.sums + z[list(INTEGRATED)]
         u: FloatArray = self.trim.inputs + du
         return u
 
     def memory(self) -> dict[str, float]:
-        """The issued input deviations still in the pipeline (rad), newest first."""
-        return {
+        """The issued input deviations still in the pipeline (rad), newest first, and the error
+        sums of the integral action (m, m, m, rad; summed over wingbeats)."""
+        out = {
             f"du_{name}_{j}_rad": float(v)
             for j, blk in enumerate(self.register.reshape(-1, _NU))
             for name, v in zip(INPUTS, blk, strict=True)
         }
+        if self.sums is not None:
+            names = ("x_m", "y_m", "z_m", "yaw_rad")
+            out |= {f"sum_{n}": float(v) for n, v in zip(names, self.sums, strict=True)}
+        return out
