@@ -243,6 +243,14 @@ def test_attitude_first_lqr_recovers_the_40_deg_pitch_kick_that_the_hover_weight
     assert roll is not None and roll < 10 * T
 
 
+def test_forward_differences_agree_with_central_ones(lin):
+    smap, L = lin
+    F = linearise(smap, L.trim, 1e-4, central=False)
+    assert np.abs(F.A - L.A).max() < 1e-3 * np.abs(L.A).max()
+    assert np.abs(F.B - L.B).max() < 1e-3 * np.abs(L.B).max()
+    assert np.abs(F.offset / np.abs(L.A).max()).max() < 1e-8  # a trim of this map: no offset
+
+
 def test_integral_action_leaves_no_steady_error_under_a_constant_disturbance(lin):
     """Linear loop: a constant disturbance (a load the design lacks: here the state change of a
     constant 1 mrad amplitude and stroke-offset error) leaves a steady height and fore-aft error

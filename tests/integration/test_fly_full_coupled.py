@@ -162,3 +162,29 @@ def test_closed_loop_inputs_reach_the_plates():
     right = (hist[:, :S, 1] @ loads.width).mean()  # span integral of the normal force
     left = (hist[:, S:, 1] @ loads.width).mean()
     assert right > 1.05 * left > 0, (right, left)
+
+
+def test_full_coupled_map_is_the_wingbeat_after_a_tethered_start():
+    """FullCoupledMap (the wake built once on the trimmed orbit, saved, restored for each call)
+    against an independent path: ClosedLoopFlight.run with the same tether, inputs held. Wake
+    unmanaged, so that the two runs' different merge boxes (the map's run is open-ended) cannot
+    part them."""
+    from wingbeat.liegroup import SO3
+    from wingbeat.multibody.closedloop import ClosedLoopFlight
+    from wingbeat.multibody.fullmap import FullCoupledMap
+    from wingbeat.multibody.linearise import StroboscopicMap, trim_hover
+
+    case = load_case("fruitfly-earth").with_updates(full_model={**SMALL, "merge_tolerance": 0.0})
+    trim = trim_hover(StroboscopicMap(case, steps_per_cycle=32, added_inertia=True))
+    fmap = FullCoupledMap(case, trim, steps_per_cycle=32, tethered=1)
+    b = fmap(trim.body, trim.inputs)
+    assert fmap(trim.body, trim.inputs).omega_rad_s.tolist() == b.omega_rad_s.tolist()  # restored whole
+    r = ClosedLoopFlight(case, steps_per_cycle=32, aero="full-coupled").run(
+        2, start=trim.start(), tethered_cycles=1
+    )
+    w = b.omega_rad_s
+    assert np.abs(r.body_omega[64] - w).max() < 1e-9 * np.abs(w).max()
+    assert np.abs(SO3.from_quaternion(r.body_quaternion[64]).matrix - b.attitude).max() < 1e-12
+    # the plates' mean loads are not the quasi-steady ones the trim balanced: the released
+    # body pitches by degrees in its first wingbeat (offset), where the QS trim returns to 1e-9
+    assert abs(np.degrees(SO3(trim.body.attitude.T @ b.attitude).log()[1])) > 1.0

@@ -365,8 +365,10 @@ class ClosedLoopFlight:
             st = system.project(t, x, R, V)
             i = round(t / h)
             if i <= W * N and path:  # tethered: back on the orbit (at i = W N its start)
-                b = path[i % N]
-                st = fly_state(f, system, motion, t, replace(b, t_s=t))
+                st = fly_state(f, system, motion, t, replace(path[i % N], t_s=t))
+                jumped = getattr(loads, "state_jumped", None)
+                if i == W * N and jumped is not None:  # released: no extrapolation across it
+                    jumped()
             return sample(i // N, t, st) if i % N == 0 and W * N <= i < n else st
 
         if start is None:

@@ -24,8 +24,9 @@ quasi-steady loads). Its state vector ``z`` (12) relative to a reference body st
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -56,6 +57,16 @@ __all__ = [
 STATE_NAMES = ("x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "p", "q", "r")
 LONGITUDINAL = (0, 2, 4, 6, 8, 10)
 LATERAL = (1, 3, 5, 7, 9, 11)
+
+
+class Map(Protocol):
+    """A stroboscopic map: :class:`StroboscopicMap` or :class:`~.fullmap.FullCoupledMap`."""
+
+    loop: ClosedLoopFlight
+    period_s: float
+    latency_s: float
+
+    def __call__(self, body: BodyState, u_from: ArrayLike, u_to: ArrayLike | None = None) -> BodyState: ...
 
 
 class StroboscopicMap:
@@ -150,7 +161,7 @@ class HoverTrim:
         return self.body, self.inputs
 
 
-def _scales(smap: StroboscopicMap) -> FloatArray:
+def _scales(smap: Map) -> FloatArray:
     """Scale of each z component: R, 1 rad, R/T, 1/T (R the wing length, T the period)."""
     R = smap.loop.flight.case.morphology.wing_length_m
     T = smap.period_s
@@ -231,6 +242,8 @@ class Linearisation:
     latency_s : float, the latency whose blend phase P and Q were taken at
     trim : HoverTrim
     step_scale : float, the finite-difference steps in units of the scales
+    offset : (12,) or None, ``map(trim) - trim``: zero at a trim of the map itself, the mean-load
+        difference over a wingbeat when the map is not the one trimmed (:mod:`.fullmap`)
     """
 
     A: FloatArray
@@ -240,6 +253,7 @@ class Linearisation:
     latency_s: float
     trim: HoverTrim
     step_scale: float
+    offset: FloatArray | None = None
 
     @property
     def B(self) -> FloatArray:
@@ -290,41 +304,63 @@ class Linearisation:
         }
 
 
-def _columns(smap: StroboscopicMap, trim: HoverTrim, eps: FloatArray) -> FloatArray:
-    """Central differences of ``z_1`` with respect to the 9 non-position components of ``z``."""
+def _difference(f: Callable[[float], FloatArray], step: float, base: FloatArray | None) -> FloatArray:
+    """``df/dp`` at 0: central, or forward from ``base = f(0)`` when given."""
+    if base is None:
+        return (f(step) - f(-step)) / (2 * step)
+    return (f(step) - base) / step
+
+
+def _columns(smap: Map, trim: HoverTrim, eps: FloatArray, base: FloatArray | None) -> FloatArray:
+    """Differences of ``z_1`` with respect to the 9 non-position components of ``z``."""
     ref = trim.body
     z0 = to_vector(ref, ref)
     cols = np.zeros((12, 12))
     cols[:3, :3] = np.eye(3)  # translation invariance: exact
+
     for j in range(3, 12):
-        zs = []
-        for sgn in (1.0, -1.0):
+
+        def after(d: float, j: int = j) -> FloatArray:
             z = z0.copy()
-            z[j] += sgn * eps[j]
-            zs.append(to_vector(smap(from_vector(z, ref), trim.inputs), ref))
-        cols[:, j] = (zs[0] - zs[1]) / (2 * eps[j])
+            z[j] += d
+            return to_vector(smap(from_vector(z, ref), trim.inputs), ref)
+
+        cols[:, j] = _difference(after, float(eps[j]), base)
     return cols
 
 
 def linearise(
-    smap: StroboscopicMap, trim: HoverTrim, step_scale: float = 1e-4, input_step_rad: float | None = None
+    smap: Map,
+    trim: HoverTrim,
+    step_scale: float = 1e-4,
+    input_step_rad: float | None = None,
+    central: bool = True,
+    state_columns: FloatArray | None = None,
 ) -> Linearisation:
-    """Central-difference linearisation of ``smap`` about ``trim`` (steps ``step_scale`` times
-    the scales of :func:`_scales`; inputs ``input_step_rad``, default ``step_scale`` rad)."""
+    """Finite-difference linearisation of ``smap`` about ``trim`` (steps ``step_scale`` times
+    the scales of :func:`_scales`; inputs ``input_step_rad``, default ``step_scale`` rad):
+    central differences (34 runs of the map), or forward ones (18, for a costly map such as
+    :class:`~.fullmap.FullCoupledMap`; the run at the trim itself gives :attr:`Linearisation.offset`
+    either way). ``state_columns``: the ``A`` of another latency's linearisation of the same
+    map, reused (the latency changes only P and Q)."""
     eps = step_scale * _scales(smap)
-    A = _columns(smap, trim, eps)
-    du = step_scale if input_step_rad is None else input_step_rad
     ref = trim.body
+    z1 = to_vector(smap(ref, trim.inputs), ref)
+    base = None if central else z1
+    A = _columns(smap, trim, eps, base) if state_columns is None else np.array(state_columns, dtype=float)
+    du = step_scale if input_step_rad is None else input_step_rad
     PQ = []
     for which in ("from", "to"):
         M = np.zeros((12, len(INPUTS)))
         for i in range(len(INPUTS)):
-            zs = []
-            for sgn in (1.0, -1.0):
+
+            def after(d: float, i: int = i, which: str = which) -> FloatArray:
                 u = trim.inputs.copy()
-                u[i] += sgn * du
+                u[i] += d
                 args = (u, trim.inputs) if which == "from" else (trim.inputs, u)
-                zs.append(to_vector(smap(ref, *args), ref))
-            M[:, i] = (zs[0] - zs[1]) / (2 * du)
+                return to_vector(smap(ref, *args), ref)
+
+            M[:, i] = _difference(after, du, base)
         PQ.append(M)
-    return Linearisation(A, PQ[0], PQ[1], smap.period_s, smap.latency_s, trim, step_scale)
+    offset = z1 - to_vector(ref, ref)
+    return Linearisation(A, PQ[0], PQ[1], smap.period_s, smap.latency_s, trim, step_scale, offset)

@@ -1,0 +1,175 @@
+"""A controller designed on the full model's plates, and its flights (issue 16, docs/flight_control.md).
+
+    python scripts/full_model_control.py [CASE] [STEPS_PER_CYCLE] [OUT_DIR] [--only RUN] [--tethered W]
+
+Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, not rerun):
+
+1. ``design``: the quasi-steady trim (added inertia in the mass matrix, as the plant has it);
+   the full-coupled stroboscopic map after a tethered start of W wingbeats
+   (:class:`wingbeat.multibody.fullmap.FullCoupledMap`), linearised by forward differences
+   (step 1e-3 of the scales) about that trim, for the latencies of the runs below (A once, P and
+   Q per latency); its modes beside the quasi-steady map's; ``design.npz`` and ``design.json``.
+2. ``hover``, ``pitch40``, ``roll100``: the LQR on that linearisation with integral action
+   (5 wingbeats), flown on the plates with the same tethered start: a hover (hover weighting,
+   latency one wingbeat) and the kicks of the experiments (attitude-first weighting; pitch
+   40 deg, latency 10 ms, blend 0.3; roll 100 deg, 5 ms, 0.15) two wingbeats after the release.
+   Each run prints the state at every wingbeat start and saves ``<label>.json`` and its
+   trajectory folder.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+
+from wingbeat.cases import load_case
+from wingbeat.multibody.closedloop import ClosedLoopFlight, parse_kick
+from wingbeat.multibody.controllers import LQRController, LQRWeighting, closed_loop_eigenvalues, design_lqr
+from wingbeat.multibody.controlmetrics import recovery
+from wingbeat.multibody.fullmap import FullCoupledMap
+from wingbeat.multibody.linearise import Linearisation, StroboscopicMap, linearise, to_vector, trim_hover
+
+#: label -> (latency s or None for one wingbeat, blend, kick, weighting, wingbeats after the release)
+RUNS = {
+    "hover": (None, 0.5, None, LQRWeighting.HOVER, 16),
+    "pitch40": (10e-3, 0.3, "pitch:40deg@cycle{k}", LQRWeighting.ATTITUDE, 12),
+    "roll100": (5e-3, 0.15, "roll:100deg@cycle{k}", LQRWeighting.ATTITUDE, 12),
+}
+
+
+def _design(case, spc: int, W: int, out: Path, labels: list[str]) -> dict[str, Linearisation]:
+    """The linearisations for the latencies of ``labels`` (A once; each latency saved as done)."""
+    T = case.kinematics.period_s
+    trim = trim_hover(StroboscopicMap(case, steps_per_cycle=spc, added_inertia=True))
+    blends = {T if v[0] is None else v[0]: v[1] for k, v in RUNS.items() if k in labels}
+    path = out / "design.npz"
+    arrays = dict(np.load(path)) if path.exists() else {}
+    fmap = None
+    t0 = time.perf_counter()
+    for lat, blend in blends.items():
+        key = f"{lat:.6g}"
+        if f"P_{key}" in arrays:
+            continue
+        wake = None if fmap is None else fmap.wake
+        fmap = FullCoupledMap(case, trim, spc, blend, lat, tethered=W)
+        fmap.wake = wake
+        lin = linearise(fmap, trim, 1e-3, central=False, state_columns=arrays.get("A"))
+        arrays |= {"A": lin.A, "offset": lin.offset, f"P_{key}": lin.P, f"Q_{key}": lin.Q}
+        tmp = out / "design.tmp.npz"
+        np.savez(tmp, **arrays)
+        tmp.replace(path)
+        print(
+            f"linearised at latency {lat * 1e3:.3g} ms: {fmap.calls} map runs, {time.perf_counter() - t0:.0f} s",
+            flush=True,
+        )
+        if key == f"{T:.6g}":
+            qs = linearise(StroboscopicMap(case, steps_per_cycle=spc, added_inertia=True, latency_s=T), trim)
+            info = {
+                "trim_inputs_rad": trim.inputs.tolist(),
+                "offset": lin.offset.tolist(),
+                "full_modes": lin.summary()["modes"],
+                "qs_modes": qs.summary()["modes"],
+                "B_full": lin.B.tolist(),
+                "B_qs": qs.B.tolist(),
+            }
+            (out / "design.json").write_text(json.dumps(info, indent=1))
+    return {
+        f"{lat:.6g}": Linearisation(
+            arrays["A"], arrays[f"P_{lat:.6g}"], arrays[f"Q_{lat:.6g}"], T, lat, trim, 1e-3, arrays["offset"]
+        )
+        for lat in blends
+    }
+
+
+def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearisation]) -> None:
+    T, R = case.kinematics.period_s, case.morphology.wing_length_m
+    lat, blend, kick_text, weighting, after = RUNS[label]
+    lat = T if lat is None else lat
+    lin = lins[f"{lat:.6g}"]
+    K = design_lqr(lin, R, weighting=weighting, integral_wingbeats=5.0)
+    radius = float(np.abs(closed_loop_eigenvalues(lin, K)).max())
+    inner = LQRController(K, lin)
+    trim = lin.trim
+    wall = time.perf_counter()
+    rows: list[list[float]] = []
+
+    def logged(s):  # the LQR, printing the state it samples
+        u = inner(s)
+        z = to_vector(s, trim.body) - to_vector(trim.body, trim.body)
+        row = [s.cycle, *(z[:3] / R), *np.degrees(z[3:6]), *np.degrees(u - trim.inputs)]
+        rows.append(row)
+        print(
+            f"{label} k={s.cycle:3d} {time.perf_counter() - wall:6.0f} s  pos/R "
+            + " ".join(f"{v:+.4f}" for v in row[1:4])
+            + "  att deg "
+            + " ".join(f"{v:+8.3f}" for v in row[4:7])
+            + "  du deg "
+            + " ".join(f"{v:+7.2f}" for v in row[7:]),
+            flush=True,
+        )
+        return u
+
+    logged.memory = inner.memory  # type: ignore[attr-defined]
+    kicks = [parse_kick(kick_text.format(k=W + 2))] if kick_text else []
+    fl = ClosedLoopFlight(
+        case,
+        logged,
+        latency_s=lat,
+        blend_fraction=blend,
+        steps_per_cycle=spc,
+        kicks=kicks,
+        aero="full-coupled",
+    )
+    res = fl.run(W + after, start=trim.start(), tethered_cycles=W)
+    res.save(out / label)
+    free = res.t >= W * T - 1e-12 * T
+    pos = np.abs(res.body_position[free] - trim.body.position_m).max() / R
+    entry: dict[str, object] = {
+        "closed_loop_radius": radius,
+        "latency_s": lat,
+        "blend": blend,
+        "weighting": weighting.value,
+        "wingbeat_starts": rows,
+        "max_position_error_R_after_release": float(pos),
+        "wall_s": time.perf_counter() - wall,
+    }
+    if kicks:
+        rec = recovery(res, kicks[0])
+        entry |= {
+            "recovery_s": rec.recovery_s,
+            "onset_s": rec.onset_s,
+            "peak_deg": math.degrees(rec.peak_rad),
+        }
+    (out / f"{label}.json").write_text(json.dumps(entry, indent=1))
+    print(label, json.dumps({k: v for k, v in entry.items() if k != "wingbeat_starts"}), flush=True)
+
+
+def main() -> None:
+    args, opts = [], {"--only": None, "--tethered": "3"}
+    it = iter(sys.argv[1:])
+    for a in it:
+        if a in opts:
+            opts[a] = next(it)
+        else:
+            args.append(a)
+    W = int(opts["--tethered"] or 3)
+    case = load_case(args[0] if args else "fruitfly-earth")
+    spc = int(args[1]) if len(args) > 1 else 50
+    out = Path(args[2]) if len(args) > 2 else Path("full_model_control")
+    out.mkdir(parents=True, exist_ok=True)
+    labels = [k for k in RUNS if opts["--only"] in (None, k)]
+    lins = _design(case, spc, W, out, labels)
+    for label in labels:
+        if not (out / f"{label}.json").exists():
+            _fly(case, spc, W, out, label, lins)
+
+
+if __name__ == "__main__":
+    main()

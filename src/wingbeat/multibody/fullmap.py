@@ -1,0 +1,133 @@
+"""The stroboscopic map of the fly on the full model's plates, for a design on the full model.
+
+:class:`~.linearise.StroboscopicMap` runs the coupled quasi-steady fly for one wingbeat. The
+same map on the full model's plates (``aero="full-coupled"``, :mod:`.flylockstep`) needs a wake:
+plates that start from rest shed starting vortices that pitch the body by degrees in the first
+wingbeat (docs/free_flight.md). :class:`FullCoupledMap` therefore builds the wake once, over
+``tethered`` wingbeats with the body held on the quasi-steady trimmed orbit
+(:meth:`~.closedloop.ClosedLoopFlight.orbit`), saves the plates' state, and runs every call of
+the map for one wingbeat from that state, the body released in the given state. So the map is
+the wingbeat after a tethered start, the flight that :meth:`ClosedLoopFlight.run(...,
+tethered_cycles=...) <.closedloop.ClosedLoopFlight.run>` flies.
+
+Its point of linearisation is the quasi-steady trim, which is not a fixed point of this map: the
+full model's mean loads differ from the quasi-steady ones, and ``map(trim) - trim`` (the
+``offset``) is that difference over one wingbeat. A design on it should carry integral action
+(``design_lqr(..., integral_wingbeats=...)``), which removes a constant offset. On Earth the
+wake is chaotic (docs/full_model.md): the map is that of one wake state, and its later
+wingbeats' loads scatter about it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from wingbeat.errors import InputError
+from wingbeat.liegroup import FloatArray
+from wingbeat.multibody.closedloop import BodyState, ClosedLoopFlight, fly_state
+from wingbeat.multibody.flylockstep import LockstepFullLoads
+from wingbeat.multibody.integrator import integrate
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from wingbeat.case import Case
+    from wingbeat.multibody.linearise import HoverTrim
+
+__all__ = ["FullCoupledMap"]
+
+
+class FullCoupledMap:
+    """``(body state at release, u_from, u_to) -> body state one wingbeat later`` on the plates.
+
+    Parameters
+    ----------
+    case : wingbeat.case.Case
+    trim : HoverTrim
+        The quasi-steady trim (with the added inertia in the mass matrix, as this plant has it):
+        the orbit of the tether and the inputs during it.
+    steps_per_cycle, blend_fraction, latency_s
+        As for :class:`~.linearise.StroboscopicMap` (the latency's fraction of a wingbeat sets
+        the phase at which ``u_to`` blends in).
+    tethered : int
+        Wingbeats of wake built on the orbit before the released wingbeat (>= 1).
+    """
+
+    def __init__(
+        self,
+        case: Case,
+        trim: HoverTrim,
+        steps_per_cycle: int = 50,
+        blend_fraction: float = 0.5,
+        latency_s: float = 0.0,
+        tethered: int = 3,
+    ):
+        if int(tethered) != tethered or tethered < 1:
+            raise InputError("tethered", f"must be an integer >= 1 wingbeats, got {tethered}")
+        self.loop = ClosedLoopFlight(
+            case,
+            latency_s=latency_s,
+            blend_fraction=blend_fraction,
+            steps_per_cycle=steps_per_cycle,
+            aero="full-coupled",
+        )
+        self.trim = trim
+        self.tethered = int(tethered)
+        self.period_s = self.loop.period_s
+        self.latency_s = float(latency_s)
+        w = self.latency_s / self.period_s
+        phase = w - math.floor(w + 1e-9)
+        self.phase = phase if phase > 1e-9 else 0.0
+        if self.phase + blend_fraction > 1 + 1e-12:
+            raise InputError(
+                "control.latency",
+                f"the latency's fraction of a wingbeat ({self.phase:.3g}) plus the blend fraction "
+                f"({blend_fraction}) must be <= 1 wingbeat",
+            )
+        self.blend_fraction = float(blend_fraction)
+        self.wake: dict[str, np.ndarray] | None = None
+        self.calls = 0
+
+    def build_wake(self) -> dict[str, np.ndarray]:
+        """The plates' state at the release (built on the first call, then kept)."""
+        if self.wake is None:
+            f = self.loop.flight
+            N = f.steps_per_cycle
+            path = self.loop.orbit(self.trim.start())
+            _, motion, loads, system = self.loop.build(self.trim.inputs)
+            assert isinstance(loads, LockstepFullLoads)
+            loads.start(None)
+
+            def held(t: float, *_: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+                return fly_state(f, system, motion, t, replace(path[round(t / f.h) % N], t_s=t))
+
+            _, record = f.recorder(system, loads, self.tethered * N)
+            st = fly_state(f, system, motion, 0.0, path[0])
+            integrate(system.accelerations, 0.0, *st, f.h, self.tethered * N, post_step=held, record=record)
+            self.wake = loads.state()
+        return self.wake
+
+    def __call__(self, body: BodyState, u_from: ArrayLike, u_to: ArrayLike | None = None) -> BodyState:
+        wake = self.build_wake()
+        f = self.loop.flight
+        N = f.steps_per_cycle
+        i0 = self.tethered * N
+        t0 = i0 * f.h
+        schedule, motion, loads, system = self.loop.build(u_from)
+        assert isinstance(loads, LockstepFullLoads)
+        if u_to is not None and not np.array_equal(np.asarray(u_to), np.asarray(u_from)):
+            schedule.add(
+                t0 + self.phase * self.period_s, self.blend_fraction * self.period_s, np.asarray(u_to, float)
+            )
+        loads.start(None)
+        loads.restore(wake)
+        loads.state_jumped()  # every call alike: no extrapolation across the release
+        st = fly_state(f, system, motion, t0, replace(body, t_s=t0))
+        _, record = f.recorder(system, loads, i0 + N)
+        t, x, R, V = system.simulate(0.0, *st, f.h, N, record=record, first_step=i0)
+        self.calls += 1
+        return BodyState.of(1, t, x, R, V)
