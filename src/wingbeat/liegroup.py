@@ -81,10 +81,11 @@ def hat(w: ArrayLike) -> FloatArray:
 def vee(W: ArrayLike) -> FloatArray:
     """Inverse of :func:`hat`: the vector of the skew part of ``W``, shape (..., 3)."""
     M = np.asarray(W, dtype=float)
-    return 0.5 * np.stack(
+    v: FloatArray = 0.5 * np.stack(
         [M[..., 2, 1] - M[..., 1, 2], M[..., 0, 2] - M[..., 2, 0], M[..., 1, 0] - M[..., 0, 1]],
         axis=-1,
     )
+    return v
 
 
 def _theta2(u: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:

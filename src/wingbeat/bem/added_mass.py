@@ -258,7 +258,7 @@ def added_mass_matrix(
     system = bodies if isinstance(bodies, BemSystem) else assemble(bodies)
     q = unit_normal_derivatives(system, reference_points)
     phi = system.solve(q)
-    m = -density * boundary_integral(system, phi, q)
+    m: np.ndarray = -density * boundary_integral(system, phi, q)
     if symmetrize:
         m = 0.5 * (m + m.T)
     return m

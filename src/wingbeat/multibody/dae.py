@@ -345,7 +345,9 @@ class MultibodySystem:
     def centre_of_mass(self, x: FloatArray, R: FloatArray) -> FloatArray:
         """Centre of mass of all bodies (inertial frame), (3,)."""
         mt = sum(b.mass for b in self.bodies)
-        com: FloatArray = sum(b.mass * (x[i] + R[i] @ b.com) for i, b in enumerate(self.bodies)) / mt
+        com: FloatArray = (
+            np.asarray(sum(b.mass * (x[i] + R[i] @ b.com) for i, b in enumerate(self.bodies))) / mt
+        )
         return com
 
     # integration --------------------------------------------------------------------------

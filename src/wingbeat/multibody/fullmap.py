@@ -20,7 +20,6 @@ wingbeats' loads scatter about it.
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -31,6 +30,7 @@ from wingbeat.liegroup import FloatArray
 from wingbeat.multibody.closedloop import BodyState, ClosedLoopFlight, fly_state
 from wingbeat.multibody.flylockstep import LockstepFullLoads
 from wingbeat.multibody.integrator import integrate
+from wingbeat.multibody.linearise import blend_phase
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
@@ -79,15 +79,7 @@ class FullCoupledMap:
         self.tethered = int(tethered)
         self.period_s = self.loop.period_s
         self.latency_s = float(latency_s)
-        w = self.latency_s / self.period_s
-        phase = w - math.floor(w + 1e-9)
-        self.phase = phase if phase > 1e-9 else 0.0
-        if self.phase + blend_fraction > 1 + 1e-12:
-            raise InputError(
-                "control.latency",
-                f"the latency's fraction of a wingbeat ({self.phase:.3g}) plus the blend fraction "
-                f"({blend_fraction}) must be <= 1 wingbeat",
-            )
+        self.phase = blend_phase(self.latency_s, self.period_s, blend_fraction)
         self.blend_fraction = float(blend_fraction)
         self.wake: dict[str, np.ndarray] | None = None
         self.calls = 0

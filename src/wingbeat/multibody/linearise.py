@@ -59,6 +59,21 @@ LONGITUDINAL = (0, 2, 4, 6, 8, 10)
 LATERAL = (1, 3, 5, 7, 9, 11)
 
 
+def blend_phase(latency_s: float, period_s: float, blend_fraction: float) -> float:
+    """The phase (fraction of a wingbeat) at which an input issued whole wingbeats earlier
+    starts to blend in; refused unless its blend ends within the wingbeat."""
+    w = latency_s / period_s
+    phase = w - math.floor(w + 1e-9)
+    phase = phase if phase > 1e-9 else 0.0
+    if phase + blend_fraction > 1 + 1e-12:
+        raise InputError(
+            "control.latency",
+            f"the latency's fraction of a wingbeat ({phase:.3g}) plus the blend fraction "
+            f"({blend_fraction}) must be <= 1 wingbeat",
+        )
+    return phase
+
+
 class Map(Protocol):
     """A stroboscopic map: :class:`StroboscopicMap` or :class:`~.fullmap.FullCoupledMap`."""
 
@@ -98,15 +113,7 @@ class StroboscopicMap:
         )
         self.period_s = self.loop.period_s
         self.latency_s = float(latency_s)
-        w = self.latency_s / self.period_s
-        phase = w - math.floor(w + 1e-9)
-        self.phase = phase if phase > 1e-9 else 0.0
-        if self.phase + blend_fraction > 1 + 1e-12:
-            raise InputError(
-                "control.latency",
-                f"the latency's fraction of a wingbeat ({self.phase:.3g}) plus the blend fraction "
-                f"({blend_fraction}) must be <= 1 wingbeat",
-            )
+        self.phase = blend_phase(self.latency_s, self.period_s, blend_fraction)
         self.blend_fraction = float(blend_fraction)
         self.calls = 0
 

@@ -79,7 +79,8 @@ def fruit_fly_section(
 def jones_wagner(s: np.ndarray) -> np.ndarray:
     """R. T. Jones' approximation of Wagner's function, ``s`` in semichords travelled."""
     s = np.asarray(s, dtype=float)
-    return 1.0 - 0.165 * np.exp(-0.0455 * s) - 0.335 * np.exp(-0.3 * s)
+    phi: np.ndarray = 1.0 - 0.165 * np.exp(-0.0455 * s) - 0.335 * np.exp(-0.3 * s)
+    return phi
 
 
 __all__ = [
