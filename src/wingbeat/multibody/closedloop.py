@@ -18,7 +18,6 @@ flight's, bit for bit (tested).
 from __future__ import annotations
 
 import math
-import re
 import time as _time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
@@ -37,6 +36,7 @@ from wingbeat.multibody.flymodel import FlyConfig
 from wingbeat.multibody.flyresult import ControlRecord, FlightResult
 from wingbeat.multibody.flytrim import fly_pose, initial_state
 from wingbeat.multibody.integrator import integrate
+from wingbeat.multibody.kicks import AXES, Kick, parse_kick
 
 if TYPE_CHECKING:
     from wingbeat.case import Case
@@ -45,9 +45,6 @@ if TYPE_CHECKING:
 
 __all__ = ["AXES", "BodyState", "ClosedLoopFlight", "Controller", "Kick", "fly_state", "parse_kick"]
 
-#: Body axes of kicks and attitude errors: roll about x (forward), pitch about y (to the right
-#: wing; pitch > 0 is nose down), yaw about z (up).
-AXES = ("roll", "pitch", "yaw")
 State = tuple[FloatArray, FloatArray, FloatArray]
 
 
@@ -91,55 +88,6 @@ class Controller(Protocol):
     a method ``memory() -> dict[str, float]`` its values are recorded after each call."""
 
     def __call__(self, state: BodyState) -> ArrayLike: ...
-
-
-@dataclass(frozen=True)
-class Kick:
-    """A perturbation about a body axis at the start of wingbeat ``cycle``.
-
-    Attributes
-    ----------
-    axis : "roll", "pitch" or "yaw"
-    kind : "angle" (rad: the body is turned, the wings with it, its velocities kept),
-        "rate" (rad/s added to the body's angular velocity) or "impulse" (N m s: an angular
-        impulse on the body, shared with the wings through the joints)
-    value : float, in the unit of ``kind``
-    cycle : int >= 0
-    """
-
-    axis: str
-    kind: str
-    value: float
-    cycle: int
-
-    def __post_init__(self) -> None:
-        if self.axis not in AXES:
-            raise InputError("perturb", f"axis must be one of {', '.join(AXES)}, got {self.axis!r}")
-        if self.kind not in ("angle", "rate", "impulse"):
-            raise InputError("perturb", f"kind must be angle, rate or impulse, got {self.kind!r}")
-        if self.cycle < 0:
-            raise InputError("perturb", f"cycle must be >= 0, got {self.cycle}")
-
-
-_UNITS = {"deg": ("angle", np.pi / 180), "rad": ("angle", 1.0), "deg/s": ("rate", np.pi / 180)}
-_UNITS |= {"rad/s": ("rate", 1.0), "Nms": ("impulse", 1.0)}
-
-
-def parse_kick(text: str) -> Kick:
-    """``AXIS:VALUE UNIT@cycleK``, e.g. ``pitch:40deg@cycle3``, ``roll:-2000deg/s@cycle2``,
-    ``yaw:1e-13Nms@cycle0``; units deg, rad, deg/s, rad/s, Nms."""
-    m = re.fullmatch(r"\s*(\w+):([-+0-9.eE]+)\s*(deg/s|rad/s|deg|rad|Nms)@cycle(\d+)\s*", text)
-    if m is None:
-        raise InputError(
-            "--perturb",
-            f"expected AXIS:VALUE UNIT@cycleK (e.g. pitch:40deg@cycle3; units deg, rad, deg/s, rad/s, Nms), got {text!r}",
-        )
-    try:
-        value = float(m.group(2))
-    except ValueError:
-        raise InputError("--perturb", f"not a number: {m.group(2)!r}") from None
-    kind, scale = _UNITS[m.group(3)]
-    return Kick(m.group(1), kind, value * scale, int(m.group(4)))
 
 
 def fly_state(
@@ -321,19 +269,7 @@ class ClosedLoopFlight:
         """
         if int(cycles) != cycles or cycles < 1:
             raise InputError("cycles", f"must be an integer >= 1, got {cycles}")
-        W = int(tethered_cycles)
-        if W != tethered_cycles or not 0 <= W < cycles:
-            raise InputError(
-                "tethered_cycles", f"must be an integer in [0, {int(cycles) - 1}], got {tethered_cycles}"
-            )
-        if W and start is None:
-            raise InputError("tethered_cycles", "a tethered start needs start=(trimmed body, inputs)")
-        early = [k for k in self.kicks if k.cycle < W]
-        if early:
-            raise InputError(
-                "perturb", f"kick at wingbeat {early[0].cycle} falls in the tether (first {W} wingbeats)"
-            )
-        path = self.orbit(start) if W and start is not None else []
+        W, path = self._tether(int(cycles), tethered_cycles, start)
         f = self.flight
         wall = _time.perf_counter()
         u0 = np.zeros(len(INPUTS)) if start is None else np.asarray(start[1], dtype=float)
@@ -364,7 +300,7 @@ class ClosedLoopFlight:
         def post(t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> State:
             st = system.project(t, x, R, V)
             i = round(t / h)
-            if i <= W * N and path:  # tethered: back on the orbit (at i = W N its start)
+            if i <= W * N and W:  # tethered: back on the orbit (at i = W N its start)
                 st = fly_state(f, system, motion, t, replace(path[i % N], t_s=t))
                 jumped = getattr(loads, "state_jumped", None)
                 if i == W * N and jumped is not None:  # released: no extrapolation across it
@@ -387,6 +323,26 @@ class ClosedLoopFlight:
         result.control = ControlRecord.of(result.t, schedule, samples, self.kicks)
         result.info.update(self._info(), tethered_cycles=W)
         return result
+
+    def _tether(
+        self, cycles: int, tethered_cycles: int, start: tuple[BodyState, ArrayLike] | None
+    ) -> tuple[int, list[BodyState]]:
+        """``(W, the orbit)`` of a tethered start (checked; ``(0, [])`` without one)."""
+        W = int(tethered_cycles)
+        if W != tethered_cycles or not 0 <= W < cycles:
+            raise InputError(
+                "tethered_cycles", f"must be an integer in [0, {cycles - 1}], got {tethered_cycles}"
+            )
+        if W == 0:
+            return 0, []
+        if start is None:
+            raise InputError("tethered_cycles", "a tethered start needs start=(trimmed body, inputs)")
+        early = [k for k in self.kicks if k.cycle < W]
+        if early:
+            raise InputError(
+                "perturb", f"kick at wingbeat {early[0].cycle} falls in the tether (first {W} wingbeats)"
+            )
+        return W, self.orbit(start)
 
     def _info(self) -> dict[str, object]:
         ctl = self.controller
