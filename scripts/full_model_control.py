@@ -1,6 +1,7 @@
 """A controller designed on the full model's plates, and its flights (issue 16, docs/flight_control.md).
 
     python scripts/full_model_control.py [CASE] [STEPS_PER_CYCLE] [OUT_DIR] [--only RUN] [--tethered W]
+        [--lateral-from-qs]
 
 Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, not rerun):
 
@@ -9,12 +10,15 @@ Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, n
    (:class:`wingbeat.multibody.fullmap.FullCoupledMap`), linearised by forward differences
    (step 1e-3 of the scales) about that trim, for the latencies of the runs below (A once, P and
    Q per latency); its modes beside the quasi-steady map's; ``design.npz`` and ``design.json``.
-2. ``hover``, ``pitch40``, ``roll100``: the LQR on that linearisation with integral action
-   (5 wingbeats), flown on the plates with the same tethered start: a hover (hover weighting,
-   latency one wingbeat) and the kicks of the experiments (attitude-first weighting; pitch
-   40 deg, latency 10 ms, blend 0.3; roll 100 deg, 5 ms, 0.15) two wingbeats after the release.
+2. ``hover``, ``pitch40_1wb``, ``roll100_1wb``, ``pitch40``, ``roll100``: the LQR on that
+   linearisation with integral action (5 wingbeats), flown on the plates with the same tethered
+   start: a hover (hover weighting, latency one wingbeat) and the kicks of the experiments
+   (attitude-first weighting) two wingbeats after the release, with the hover's latency (one
+   wingbeat, blend 0.5: no more map runs) or the experiments' (pitch 40 deg, 10 ms, blend 0.3;
+   roll 100 deg, 5 ms, 0.15: 10 more map runs each).
    Each run prints the state at every wingbeat start and saves ``<label>.json`` and its
-   trajectory folder.
+   trajectory folder. ``--lateral-from-qs``: the design's lateral block (roll, yaw, sideslip)
+   from the quasi-steady map, the longitudinal one from the plates.
 """
 
 from __future__ import annotations
@@ -34,17 +38,29 @@ from wingbeat.multibody.closedloop import ClosedLoopFlight, parse_kick
 from wingbeat.multibody.controllers import LQRController, LQRWeighting, closed_loop_eigenvalues, design_lqr
 from wingbeat.multibody.controlmetrics import recovery
 from wingbeat.multibody.fullmap import FullCoupledMap
-from wingbeat.multibody.linearise import Linearisation, StroboscopicMap, linearise, to_vector, trim_hover
+from wingbeat.multibody.linearise import (
+    LATERAL,
+    LONGITUDINAL,
+    Linearisation,
+    StroboscopicMap,
+    linearise,
+    to_vector,
+    trim_hover,
+)
 
 #: label -> (latency s or None for one wingbeat, blend, kick, weighting, wingbeats after the release)
 RUNS = {
-    "hover": (None, 0.5, None, LQRWeighting.HOVER, 16),
+    "hover": (None, 0.5, None, LQRWeighting.HOVER, 12),
+    "pitch40_1wb": (None, 0.5, "pitch:40deg@cycle{k}", LQRWeighting.ATTITUDE, 10),
+    "roll100_1wb": (None, 0.5, "roll:100deg@cycle{k}", LQRWeighting.ATTITUDE, 10),
     "pitch40": (10e-3, 0.3, "pitch:40deg@cycle{k}", LQRWeighting.ATTITUDE, 12),
     "roll100": (5e-3, 0.15, "roll:100deg@cycle{k}", LQRWeighting.ATTITUDE, 12),
 }
 
 
-def _design(case, spc: int, W: int, out: Path, labels: list[str]) -> dict[str, Linearisation]:
+def _design(
+    case, spc: int, W: int, out: Path, labels: list[str], lateral_from_qs: bool = False
+) -> dict[str, Linearisation]:
     """The linearisations for the latencies of ``labels`` (A once; each latency saved as done)."""
     T = case.kinematics.period_s
     trim = trim_hover(StroboscopicMap(case, steps_per_cycle=spc, added_inertia=True))
@@ -80,12 +96,41 @@ def _design(case, spc: int, W: int, out: Path, labels: list[str]) -> dict[str, L
                 "B_qs": qs.B.tolist(),
             }
             (out / "design.json").write_text(json.dumps(info, indent=1))
-    return {
+    lins = {
         f"{lat:.6g}": Linearisation(
             arrays["A"], arrays[f"P_{lat:.6g}"], arrays[f"Q_{lat:.6g}"], T, lat, trim, 1e-3, arrays["offset"]
         )
         for lat in blends
     }
+    if lateral_from_qs:
+        for lat, blend in blends.items():
+            qs = linearise(
+                StroboscopicMap(
+                    case, steps_per_cycle=spc, added_inertia=True, latency_s=lat, blend_fraction=blend
+                ),
+                trim,
+            )
+            lins[f"{lat:.6g}"] = _hybrid(lins[f"{lat:.6g}"], qs)
+    return lins
+
+
+def _hybrid(full: Linearisation, qs: Linearisation) -> Linearisation:
+    """The plates' longitudinal block with the quasi-steady map's lateral one (the plates'
+    lateral differences do not converge in the step, docs/flight_control.md); the blocks
+    decouple by the mirror symmetry, so the cross terms are zero."""
+    lon, lat = list(LONGITUDINAL), list(LATERAL)
+    A = np.zeros((12, 12))
+    A[np.ix_(lon, lon)] = full.A[np.ix_(lon, lon)]
+    A[np.ix_(lat, lat)] = qs.A[np.ix_(lat, lat)]
+    PQ = []
+    for f, q in ((full.P, qs.P), (full.Q, qs.Q)):
+        M = np.zeros((12, 4))
+        M[np.ix_(lon, [0, 3])] = f[np.ix_(lon, [0, 3])]
+        M[np.ix_(lat, [1, 2])] = q[np.ix_(lat, [1, 2])]
+        PQ.append(M)
+    return Linearisation(
+        A, PQ[0], PQ[1], full.period_s, full.latency_s, full.trim, full.step_scale, full.offset
+    )
 
 
 def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearisation]) -> None:
@@ -153,7 +198,8 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
 
 def main() -> None:
     args, opts = [], {"--only": None, "--tethered": "3"}
-    it = iter(sys.argv[1:])
+    hybrid = "--lateral-from-qs" in sys.argv
+    it = iter(a for a in sys.argv[1:] if a != "--lateral-from-qs")
     for a in it:
         if a in opts:
             opts[a] = next(it)
@@ -165,7 +211,7 @@ def main() -> None:
     out = Path(args[2]) if len(args) > 2 else Path("full_model_control")
     out.mkdir(parents=True, exist_ok=True)
     labels = [k for k in RUNS if opts["--only"] in (None, k)]
-    lins = _design(case, spc, W, out, labels)
+    lins = _design(case, spc, W, out, labels, hybrid)
     for label in labels:
         if not (out / f"{label}.json").exists():
             _fly(case, spc, W, out, label, lins)
