@@ -21,7 +21,8 @@ trim attitude in body axes, velocity, body rates).
   integral_wingbeats=...)``): four more states, the sums over the wingbeats of the x, y, z and
   yaw errors, one per input. A constant load the design's model lacks (the full model's mean
   force and moment against the quasi-steady ones it was designed on) then leaves no steady
-  position or heading error; without them it leaves one (tested on the linear loop).
+  position or heading error; without them it leaves one (tested on the linear loop and on a
+  plant the design does not know).
 """
 
 from __future__ import annotations
@@ -248,9 +249,9 @@ def design_lqr(
     integral action)."""
     from scipy.linalg import solve_discrete_are
 
-    if integral_wingbeats is not None and not (0 < integral_wingbeats < 1e6):
+    if integral_wingbeats is not None and not (0 < integral_wingbeats <= 1e5):
         raise InputError(
-            "control.integral_wingbeats", f"must be in (0, 1e6) wingbeats, got {integral_wingbeats}"
+            "control.lqr_integral_wingbeats", f"must be in (0, 1e5] wingbeats, got {integral_wingbeats}"
         )
     w = lqr_maxima(weighting, wing_length_m, lin.period_s) | (weights or {})
     Aa, Ba = augmented_system(lin, integral_wingbeats is not None)

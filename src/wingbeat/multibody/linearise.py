@@ -346,7 +346,7 @@ def linearise(
 ) -> Linearisation:
     """Finite-difference linearisation of ``smap`` about ``trim`` (steps ``step_scale`` times
     the scales of :func:`_scales`; inputs ``input_step_rad``, default ``step_scale`` rad):
-    central differences (34 runs of the map), or forward ones (18, for a costly map such as
+    central differences (35 runs of the map), or forward ones (18, for a costly map such as
     :class:`~.fullmap.FullCoupledMap`; the run at the trim itself gives :attr:`Linearisation.offset`
     either way). ``state_columns``: the ``A`` of another latency's linearisation of the same
     map, reused (the latency changes only P and Q)."""
