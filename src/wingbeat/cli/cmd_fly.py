@@ -22,6 +22,7 @@ from wingbeat.cli import app, guarded
 from wingbeat.cli.control_options import (
     AeroChoice,
     ControlChoice,
+    LoopSettings,
     check_control,
     check_integral,
     check_tether,
@@ -144,31 +145,24 @@ def fly(
     latency_ms = c.control.latency_ms if latency_ms is None else latency_ms
     blend = c.control.blend_wingbeats if blend is None else blend
     kicks = check_control(aero, fixed_body, perturb, blend, latency_ms) if closed else []
-    gains = c.control.pi.overrides() | parse_pi_gains(pi_gains, control)
-    weighting = check_weighting(lqr_weighting, control, c.control.lqr_weighting)
-    integral = check_integral(lqr_integral, control, c.control.lqr_integral_wingbeats)
     if tethered and not closed:
         raise InputError("--tethered", "needs --control pi or lqr")
-    tether = check_tether(tethered, cycles, kicks, c.control.tethered_wingbeats) if closed else 0
+    loop = LoopSettings(
+        control.value,
+        c.kinematics.period_s if latency_ms is None else latency_ms * 1e-3,
+        blend,
+        c.control.pi.overrides() | parse_pi_gains(pi_gains, control),
+        check_weighting(lqr_weighting, control, c.control.lqr_weighting),
+        check_integral(lqr_integral, control, c.control.lqr_integral_wingbeats),
+        check_tether(tethered, cycles, kicks, c.control.tethered_wingbeats) if closed else 0,
+    )
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # a divergence is reported by the save, once
         tick, close = step_callback("fly", "step")
         try:
             if closed:
-                latency = c.kinematics.period_s if latency_ms is None else latency_ms * 1e-3
                 result = _closed_loop(
-                    c,
-                    control.value,
-                    kicks,
-                    latency,
-                    blend,
-                    steps_per_cycle,
-                    cycles,
-                    tick,
-                    gains,
-                    (weighting, integral, tether),
-                    aero.value,
-                    added_inertia,
+                    c, loop, kicks, steps_per_cycle, cycles, tick, aero.value, added_inertia
                 )
             else:
                 if wing_interaction is not False and progress_enabled():  # like the bars: on a terminal
@@ -258,70 +252,65 @@ def _inertia_text(info: dict[str, object]) -> str:
 
 def _closed_loop(
     case: Case,
-    control: str,
+    loop: LoopSettings,
     kicks: list[Kick],
-    latency_s: float,
-    blend: float,
     steps_per_cycle: int,
     cycles: int,
     tick: Callable[[int, int], object],
-    gains: dict[str, float],
-    lqr: tuple[str, float | None, int],
     aero: str = "quasi-steady-coupled",
     added_inertia: bool = False,
 ) -> FlightResult:
     """Trim and linearise (for pi/lqr), design the controller (PI: :func:`.pidesign.design_pi`,
-    then the ``gains`` overrides: the case's ``[control.pi]``, then ``--pi-gains``; inputs limited
-    to the case's ``control.limit_deg``; LQR: ``lqr`` = (weighting, integral wingbeats or None,
-    tethered wingbeats)), fly from the trim (or, without a controller, from the uncontrolled
-    trimmed start) with the kicks, tethered on the trim's orbit for the first wingbeats."""
+    then the ``loop.gains`` overrides: the case's ``[control.pi]``, then ``--pi-gains``; inputs
+    limited to the case's ``control.limit_deg``; LQR: ``loop.weighting`` and
+    ``loop.integral``), fly from the trim (or, without a controller, from the uncontrolled
+    trimmed start) with the kicks, tethered on the trim's orbit for ``loop.tethered`` wingbeats."""
     from wingbeat.multibody.closedloop import ClosedLoopFlight
     from wingbeat.multibody.controllers import LQRController, LQRWeighting, PIController, PIGains, design_lqr
     from wingbeat.multibody.linearise import StroboscopicMap, linearise, trim_hover
     from wingbeat.multibody.pidesign import design_pi
 
-    weighting, integral, tether = lqr
     ctl: Controller | None = None
     start = None
     limit = np.radians(case.control.limit_deg)
-    if control != "none":
+    if loop.control != "none":
         typer.echo(
             "trimming hover and linearising the wingbeat map (about 70 one-wingbeat runs) ...", err=True
         )
         smap = StroboscopicMap(
             case,
             steps_per_cycle=steps_per_cycle,
-            latency_s=latency_s,
-            blend_fraction=blend,
+            latency_s=loop.latency_s,
+            blend_fraction=loop.blend,
             added_inertia=added_inertia,
         )
         trim = trim_hover(smap)
         lin = linearise(smap, trim)
-        if control == "lqr":
+        if loop.control == "lqr":
             K = design_lqr(
                 lin,
                 case.morphology.wing_length_m,
-                weighting=LQRWeighting(weighting),
-                integral_wingbeats=integral,
+                weighting=LQRWeighting(loop.weighting),
+                integral_wingbeats=loop.integral,
             )
-            ctl = LQRController(K, lin, limit_rad=limit, weighting=weighting)
+            ctl = LQRController(K, lin, limit_rad=limit, weighting=loop.weighting)
         else:
             designed = design_pi(lin).gains
-            ctl = PIController(PIGains(**(designed.__dict__ | gains)), lin, limit_rad=limit)
+            ctl = PIController(PIGains(**(designed.__dict__ | loop.gains)), lin, limit_rad=limit)
         start = trim.start()
     flight = ClosedLoopFlight(
         case,
         ctl,
-        latency_s=latency_s,
-        blend_fraction=blend,
+        latency_s=loop.latency_s,
+        blend_fraction=loop.blend,
         kicks=kicks,
         steps_per_cycle=steps_per_cycle,
         aero=aero,
         added_inertia=added_inertia,
     )
-    if tether and start is None:
+    if loop.tethered and start is None:
         raise InputError("--tethered", "needs --control pi or lqr (the tether holds the trimmed orbit)")
-    return flight.run(cycles, start=start, progress=tick, tethered_cycles=tether)
+    return flight.run(cycles, start=start, progress=tick, tethered_cycles=loop.tethered)
 
 
 def _figures(

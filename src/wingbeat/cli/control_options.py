@@ -7,6 +7,7 @@ spelled here for the parser, so that parsing imports nothing of the controllers 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import Enum
 from typing import TYPE_CHECKING
 
@@ -22,6 +23,21 @@ class ControlChoice(str, Enum):
     none = "none"
     pi = "pi"
     lqr = "lqr"
+
+
+@dataclass(frozen=True)
+class LoopSettings:
+    """The closed loop of ``wingbeat fly``, checked: the controller to design (``control``),
+    its latency and blend, the PI gain overrides, the LQR weighting and integral action (None:
+    none), and the wingbeats of the tethered start (for either controller)."""
+
+    control: str
+    latency_s: float
+    blend: float
+    gains: dict[str, float]
+    weighting: str
+    integral: float | None
+    tethered: int
 
 
 class AeroChoice(str, Enum):

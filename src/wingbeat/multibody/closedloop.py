@@ -248,6 +248,12 @@ class ClosedLoopFlight:
             )
         return path[:-1]
 
+    def held(self, system: MultibodySystem, motion: Motion, path: Sequence[BodyState], t: float) -> State:
+        """The fly on the tether at stage time ``t``: the main body on the orbit ``path``
+        (:meth:`orbit`) at the step of ``t`` within its wingbeat, the wings on their joints."""
+        f = self.flight
+        return fly_state(f, system, motion, t, replace(path[round(t / f.h) % f.steps_per_cycle], t_s=t))
+
     def run(
         self,
         cycles: int,
@@ -301,7 +307,7 @@ class ClosedLoopFlight:
             st = system.project(t, x, R, V)
             i = round(t / h)
             if i <= W * N and W:  # tethered: back on the orbit (at i = W N its start)
-                st = fly_state(f, system, motion, t, replace(path[i % N], t_s=t))
+                st = self.held(system, motion, path, t)
                 jumped = getattr(loads, "state_jumped", None)
                 if i == W * N and jumped is not None:  # released: no extrapolation across it
                     jumped()

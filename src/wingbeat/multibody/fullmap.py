@@ -27,10 +27,10 @@ import numpy as np
 
 from wingbeat.errors import InputError
 from wingbeat.liegroup import FloatArray
-from wingbeat.multibody.closedloop import BodyState, ClosedLoopFlight, fly_state
+from wingbeat.multibody.closedloop import BodyState, fly_state
 from wingbeat.multibody.flylockstep import LockstepFullLoads
 from wingbeat.multibody.integrator import integrate
-from wingbeat.multibody.linearise import blend_phase
+from wingbeat.multibody.linearise import WingbeatMap
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
@@ -41,7 +41,7 @@ if TYPE_CHECKING:
 __all__ = ["FullCoupledMap"]
 
 
-class FullCoupledMap:
+class FullCoupledMap(WingbeatMap):
     """``(body state at release, u_from, u_to) -> body state one wingbeat later`` on the plates.
 
     Parameters
@@ -68,21 +68,10 @@ class FullCoupledMap:
     ):
         if int(tethered) != tethered or tethered < 1:
             raise InputError("tethered", f"must be an integer >= 1 wingbeats, got {tethered}")
-        self.loop = ClosedLoopFlight(
-            case,
-            latency_s=latency_s,
-            blend_fraction=blend_fraction,
-            steps_per_cycle=steps_per_cycle,
-            aero="full-coupled",
-        )
+        super().__init__(case, steps_per_cycle, blend_fraction, latency_s, aero="full-coupled")
         self.trim = trim
         self.tethered = int(tethered)
-        self.period_s = self.loop.period_s
-        self.latency_s = float(latency_s)
-        self.phase = blend_phase(self.latency_s, self.period_s, blend_fraction)
-        self.blend_fraction = float(blend_fraction)
         self.wake: dict[str, np.ndarray] | None = None
-        self.calls = 0
 
     def build_wake(self) -> dict[str, np.ndarray]:
         """The plates' state at the release (built on the first call, then kept)."""
@@ -95,7 +84,7 @@ class FullCoupledMap:
             loads.start(None)
 
             def held(t: float, *_: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-                return fly_state(f, system, motion, t, replace(path[round(t / f.h) % N], t_s=t))
+                return self.loop.held(system, motion, path, t)
 
             _, record = f.recorder(system, loads, self.tethered * N)
             st = fly_state(f, system, motion, 0.0, path[0])
@@ -111,10 +100,7 @@ class FullCoupledMap:
         t0 = i0 * f.h
         schedule, motion, loads, system = self.loop.build(u_from)
         assert isinstance(loads, LockstepFullLoads)
-        if u_to is not None and not np.array_equal(np.asarray(u_to), np.asarray(u_from)):
-            schedule.add(
-                t0 + self.phase * self.period_s, self.blend_fraction * self.period_s, np.asarray(u_to, float)
-            )
+        self.blend(schedule, t0, u_from, u_to)
         loads.start(None)
         loads.restore(wake)
         loads.state_jumped()  # every call alike: no extrapolation across the release

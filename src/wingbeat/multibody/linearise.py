@@ -33,7 +33,7 @@ import numpy as np
 from wingbeat.errors import InputError
 from wingbeat.liegroup import SO3, FloatArray
 from wingbeat.multibody.closedloop import BodyState, ClosedLoopFlight, fly_state
-from wingbeat.multibody.controlinputs import INPUTS
+from wingbeat.multibody.controlinputs import INPUTS, InputSchedule
 from wingbeat.multibody.flyloads import COUPLED_STATIONS
 
 if TYPE_CHECKING:
@@ -84,7 +84,32 @@ class Map(Protocol):
     def __call__(self, body: BodyState, u_from: ArrayLike, u_to: ArrayLike | None = None) -> BodyState: ...
 
 
-class StroboscopicMap:
+class WingbeatMap:
+    """What both stroboscopic maps share: the closed-loop flight that runs their wingbeat
+    (``ClosedLoopFlight(case, **loop)`` with the latency and the blend) and the blend of
+    ``u_to`` into a wingbeat that starts at ``t0``."""
+
+    def __init__(
+        self, case: Case, steps_per_cycle: int, blend_fraction: float, latency_s: float, **loop: Any
+    ):
+        self.loop = ClosedLoopFlight(
+            case, latency_s=latency_s, blend_fraction=blend_fraction, steps_per_cycle=steps_per_cycle, **loop
+        )
+        self.period_s = self.loop.period_s
+        self.latency_s = float(latency_s)
+        self.phase = blend_phase(self.latency_s, self.period_s, blend_fraction)
+        self.blend_fraction = float(blend_fraction)
+        self.calls = 0
+
+    def blend(self, schedule: InputSchedule, t0: float, u_from: ArrayLike, u_to: ArrayLike | None) -> None:
+        """Blend ``u_to`` in from ``t0 + phase T`` over ``blend_fraction T`` (nothing if it is ``u_from``)."""
+        if u_to is not None and not np.array_equal(np.asarray(u_to), np.asarray(u_from)):
+            schedule.add(
+                t0 + self.phase * self.period_s, self.blend_fraction * self.period_s, np.asarray(u_to, float)
+            )
+
+
+class StroboscopicMap(WingbeatMap):
     """``(body state at t = 0, u_from, u_to) -> body state at t = T`` of the coupled-QS fly.
 
     The inputs are ``u_from`` at t = 0 and blend to ``u_to`` from ``phase * T`` over
@@ -103,27 +128,19 @@ class StroboscopicMap:
         coupled_stations: int = COUPLED_STATIONS,
         added_inertia: bool = False,
     ):
-        self.loop = ClosedLoopFlight(
+        super().__init__(
             case,
-            latency_s=latency_s,
-            blend_fraction=blend_fraction,
-            steps_per_cycle=steps_per_cycle,
+            steps_per_cycle,
+            blend_fraction,
+            latency_s,
             coupled_stations=coupled_stations,
             added_inertia=added_inertia,
         )
-        self.period_s = self.loop.period_s
-        self.latency_s = float(latency_s)
-        self.phase = blend_phase(self.latency_s, self.period_s, blend_fraction)
-        self.blend_fraction = float(blend_fraction)
-        self.calls = 0
 
     def __call__(self, body: BodyState, u_from: ArrayLike, u_to: ArrayLike | None = None) -> BodyState:
         f = self.loop.flight
         schedule, motion, _, system = self.loop.build(u_from)
-        if u_to is not None and not np.array_equal(np.asarray(u_to), np.asarray(u_from)):
-            schedule.add(
-                self.phase * self.period_s, self.blend_fraction * self.period_s, np.asarray(u_to, float)
-            )
+        self.blend(schedule, 0.0, u_from, u_to)
         st = fly_state(f, system, motion, 0.0, body)
         t, x, R, V = system.simulate(0.0, *st, f.h, f.steps_per_cycle)
         self.calls += 1
