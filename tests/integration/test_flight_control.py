@@ -315,3 +315,43 @@ def test_tethered_start_holds_the_trim_orbit_then_releases(lin):
     with pytest.raises(InputError, match="periodic hover"):  # a start that is not a trim
         kicked = (from_vector(to_vector(L.trim.body, L.trim.body) + 1e-3, L.trim.body), L.trim.inputs)
         fl.run(3, start=kicked, tethered_cycles=1)
+
+
+def test_interrupted_closed_loop_continues_with_the_same_bits(lin, tmp_path):
+    """A checkpointed closed loop (LQR with integral action: a register of issued inputs and
+    error sums; one wingbeat of latency; a kick), killed in its fourth wingbeat and run again,
+    gives the bits of the run never interrupted, its control record included."""
+    smap, L = lin
+    K = design_lqr(L, R_WING, integral_wingbeats=5)
+
+    def flight():
+        ctl = LQRController(K, L)
+        kick = [parse_kick("pitch:10deg@cycle1")]
+        return ClosedLoopFlight(CASE, ctl, latency_s=T, steps_per_cycle=SPC, kicks=kick)
+
+    whole = flight().run(5, start=L.trim.start())
+
+    class Stop(Exception):
+        pass
+
+    def stop(i, n):
+        if i == 3 * SPC + 5:
+            raise Stop
+
+    ck = tmp_path / "loop.npz"
+    with pytest.raises(Stop):
+        flight().run(5, start=L.trim.start(), progress=stop, checkpoint=ck)
+    steps: list[int] = []
+    again = flight().run(5, start=L.trim.start(), progress=lambda i, n: steps.append(i), checkpoint=ck)
+    assert steps[0] == 3 * SPC + 1  # went on from the end of wingbeat 3
+    for name in ("t", "body_position", "body_quaternion", "body_omega", "joint_torque", "power_aero"):
+        assert np.array_equal(getattr(whole, name), getattr(again, name)), name
+    a, b = whole.control, again.control
+    assert np.array_equal(a.inputs, b.inputs) and np.array_equal(a.sample_t, b.sample_t)
+    assert a.memory.keys() == b.memory.keys() and "sum_z_m" in a.memory
+    assert all(np.array_equal(a.memory[k], b.memory[k]) for k in a.memory)
+    other = ClosedLoopFlight(CASE, LQRController(K, L), latency_s=0.5 * T, steps_per_cycle=SPC)
+    with pytest.raises(InputError, match="different flight"):  # another loop's checkpoint
+        other.run(5, start=L.trim.start(), checkpoint=ck)
+    with pytest.raises(InputError, match=r"state\(\) and restore\(\)"):  # memory it cannot save
+        ClosedLoopFlight(CASE, lambda s: np.zeros(4), steps_per_cycle=SPC).run(2, checkpoint=ck)

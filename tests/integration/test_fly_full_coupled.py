@@ -188,3 +188,51 @@ def test_full_coupled_map_is_the_wingbeat_after_a_tethered_start():
     # the plates' mean loads are not the quasi-steady ones the trim balanced: the released
     # body pitches by degrees in its first wingbeat (offset), where the QS trim returns to 1e-9
     assert abs(np.degrees(SO3(trim.body.attitude.T @ b.attitude).log()[1])) > 1.0
+
+
+def test_interrupted_closed_loop_on_the_plates_continues_with_the_same_bits(tmp_path):
+    """The plates' wakes, the tether and a controller's own memory survive a checkpoint: a
+    tethered closed loop killed after its release gives, run again, the uninterrupted bits."""
+    from wingbeat.multibody.closedloop import ClosedLoopFlight
+    from wingbeat.multibody.linearise import StroboscopicMap, trim_hover
+
+    case = load_case("fruitfly-earth").with_updates(full_model=SMALL)
+    trim = trim_hover(StroboscopicMap(case, steps_per_cycle=32, added_inertia=True))
+
+    class Counting:
+        """Commands a roll input that grows with its call count (memory a checkpoint must keep)."""
+
+        def __init__(self):
+            self.calls = 0
+
+        def __call__(self, state):
+            self.calls += 1
+            return trim.inputs + [0.0, 0.05 * self.calls, 0.0, 0.0]
+
+        def state(self):
+            return {"calls": np.array(self.calls)}
+
+        def restore(self, s):
+            self.calls = int(s["calls"])
+
+    def run(**kw):
+        fl = ClosedLoopFlight(case, Counting(), steps_per_cycle=32, aero="full-coupled")
+        return fl.run(3, start=trim.start(), tethered_cycles=1, **kw)
+
+    whole = run()
+
+    class Stop(Exception):
+        pass
+
+    def stop(i, n):
+        if i == 70:
+            raise Stop
+
+    ck = tmp_path / "loop.npz"
+    with pytest.raises(Stop):
+        run(progress=stop, checkpoint=ck)
+    again = run(checkpoint=ck)
+    for name in ("t", "body_position", "body_quaternion", "body_omega", "power_aero"):
+        assert np.array_equal(getattr(whole, name), getattr(again, name)), name
+    assert np.array_equal(whole.control.commanded, again.control.commanded)
+    assert whole.control.commanded[-1, 1] == pytest.approx(trim.inputs[1] + 0.1)  # its 2nd call

@@ -161,8 +161,9 @@ def fly(
         tick, close = step_callback("fly", "step")
         try:
             if closed:
+                ck = _checkpoint(out_dir, aero, overwrite)
                 result = _closed_loop(
-                    c, loop, kicks, steps_per_cycle, cycles, tick, aero.value, added_inertia
+                    c, loop, kicks, steps_per_cycle, cycles, tick, aero.value, added_inertia, ck
                 )
             else:
                 if wing_interaction is not False and progress_enabled():  # like the bars: on a terminal
@@ -259,12 +260,15 @@ def _closed_loop(
     tick: Callable[[int, int], object],
     aero: str = "quasi-steady-coupled",
     added_inertia: bool = False,
+    checkpoint: Path | None = None,
 ) -> FlightResult:
     """Trim and linearise (for pi/lqr), design the controller (PI: :func:`.pidesign.design_pi`,
     then the ``loop.gains`` overrides: the case's ``[control.pi]``, then ``--pi-gains``; inputs
     limited to the case's ``control.limit_deg``; LQR: ``loop.weighting`` and
     ``loop.integral``), fly from the trim (or, without a controller, from the uncontrolled
-    trimmed start) with the kicks, tethered on the trim's orbit for ``loop.tethered`` wingbeats."""
+    trimmed start) with the kicks, tethered on the trim's orbit for ``loop.tethered`` wingbeats;
+    saved to ``checkpoint`` after every wingbeat, and continued from it
+    (:mod:`wingbeat.multibody.loopcheckpoint`)."""
     from wingbeat.multibody.closedloop import ClosedLoopFlight
     from wingbeat.multibody.controllers import LQRController, LQRWeighting, PIController, PIGains, design_lqr
     from wingbeat.multibody.linearise import StroboscopicMap, linearise, trim_hover
@@ -310,7 +314,9 @@ def _closed_loop(
     )
     if loop.tethered and start is None:
         raise InputError("--tethered", "needs --control pi or lqr (the tether holds the trimmed orbit)")
-    return flight.run(cycles, start=start, progress=tick, tethered_cycles=loop.tethered)
+    return flight.run(
+        cycles, start=start, progress=tick, tethered_cycles=loop.tethered, checkpoint=checkpoint
+    )
 
 
 def _figures(

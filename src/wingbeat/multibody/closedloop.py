@@ -20,7 +20,8 @@ from __future__ import annotations
 import math
 import time as _time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
+from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
@@ -28,15 +29,18 @@ from numpy.typing import ArrayLike
 
 from wingbeat.errors import InputError
 from wingbeat.liegroup import SO3, FloatArray
+from wingbeat.multibody.bodystate import BodyState, State, fly_state
 from wingbeat.multibody.controlinputs import INPUTS, ControlledMotion, InputSchedule
 from wingbeat.multibody.fly import FreeFlight
+from wingbeat.multibody.flycheckpoint import load_checkpoint, save_checkpoint
 from wingbeat.multibody.flyloads import COUPLED_STATIONS, CoupledQuasiSteadyLoads, WingLoadTable
 from wingbeat.multibody.flylockstep import LockstepFullLoads
 from wingbeat.multibody.flymodel import FlyConfig
 from wingbeat.multibody.flyresult import ControlRecord, FlightResult
-from wingbeat.multibody.flytrim import fly_pose, initial_state
-from wingbeat.multibody.integrator import integrate
-from wingbeat.multibody.kicks import AXES, Kick, parse_kick
+from wingbeat.multibody.flytrim import initial_state
+from wingbeat.multibody.integrator import integrate, records_after
+from wingbeat.multibody.kicks import AXES, Kick, apply_kick, parse_kick
+from wingbeat.multibody.loopcheckpoint import check_checkpointable, loop_identity, loop_state, restore_loop
 
 if TYPE_CHECKING:
     from wingbeat.case import Case
@@ -45,42 +49,6 @@ if TYPE_CHECKING:
 
 __all__ = ["AXES", "BodyState", "ClosedLoopFlight", "Controller", "Kick", "fly_state", "parse_kick"]
 
-State = tuple[FloatArray, FloatArray, FloatArray]
-
-
-@dataclass(frozen=True)
-class BodyState:
-    """The main body's state at the start of a wingbeat (what a controller is given).
-
-    Attributes
-    ----------
-    cycle : int
-        Wingbeat index k (the state is at ``t_s = k T``).
-    t_s : float
-    position_m : (3,) centre of mass of the main body, inertial frame
-    attitude : (3, 3) body axes in inertial axes
-    velocity_m_s : (3,) velocity of the body's centre of mass, inertial frame
-    omega_rad_s : (3,) angular velocity, body axes
-    """
-
-    cycle: int
-    t_s: float
-    position_m: FloatArray
-    attitude: FloatArray
-    velocity_m_s: FloatArray
-    omega_rad_s: FloatArray
-
-    @property
-    def rpy_rad(self) -> FloatArray:
-        """Roll, pitch, yaw (rad), ``Rz(yaw) Ry(pitch) Rx(roll)``."""
-        rpy: FloatArray = SO3(self.attitude).as_rpy()
-        return rpy
-
-    @classmethod
-    def of(cls, cycle: int, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> BodyState:
-        """The body's state in the multibody state ``(x, R, V)``."""
-        return cls(cycle, t, x[0].copy(), R[0].copy(), R[0] @ V[0, :3], V[0, 3:].copy())
-
 
 class Controller(Protocol):
     """A controller: the body's state at the start of each wingbeat -> the inputs (rad, (4,),
@@ -88,47 +56,6 @@ class Controller(Protocol):
     a method ``memory() -> dict[str, float]`` its values are recorded after each call."""
 
     def __call__(self, state: BodyState) -> ArrayLike: ...
-
-
-def fly_state(
-    flight: FreeFlight, system: MultibodySystem, motion: Motion, t: float, body: BodyState
-) -> State:
-    """The whole fly's multibody state with the main body in ``body`` at stage time ``t``: the
-    wings on their joints at ``motion``, their velocities those the joints impose."""
-    Rb = body.attitude
-    x, R = fly_pose(flight, motion, t, body.position_m, Rb)
-    V = np.zeros((3, 6))
-    vb = Rb.T @ body.velocity_m_s  # body axes
-    wb = body.omega_rad_s
-    V[0] = np.concatenate([vb, wb])
-    for side in (0, 1):
-        Rr, wr, _ = motion.at(side, t)
-        p = flight.config.joint(side)
-        V[1 + side, :3] = Rr.T @ (vb + np.cross(wb, p))
-        V[1 + side, 3:] = Rr.T @ wb + wr
-    return system.project(t, x, R, V)
-
-
-def _kicked(
-    flight: FreeFlight, system: MultibodySystem, motion: Motion, t: float, state: State, kick: Kick
-) -> State:
-    """``state`` after ``kick`` (see :class:`Kick`)."""
-    x, R, V = state
-    body = BodyState.of(0, t, x, R, V)
-    e = np.eye(3)[AXES.index(kick.axis)]
-    if kick.kind == "angle":
-        Rk = body.attitude @ SO3.exp(kick.value * e).matrix  # about the body axis
-        body = BodyState(0, t, body.position_m, Rk, body.velocity_m_s, body.omega_rad_s)
-        return fly_state(flight, system, motion, t, body)
-    if kick.kind == "rate":
-        body = BodyState(
-            0, t, body.position_m, body.attitude, body.velocity_m_s, body.omega_rad_s + kick.value * e
-        )
-        return fly_state(flight, system, motion, t, body)
-    V = V.copy()  # angular impulse on the body: M dV = dP, then the joints share it (projection in M)
-    M, _ = system.inertia(t)
-    V[0] += np.linalg.solve(M[0], np.concatenate([np.zeros(3), kick.value * e]))
-    return system.project(t, x, R, V)
 
 
 class ClosedLoopFlight:
@@ -260,6 +187,7 @@ class ClosedLoopFlight:
         start: tuple[BodyState, ArrayLike] | None = None,
         progress: Callable[[int, int], object] | None = None,
         tethered_cycles: int = 0,
+        checkpoint: str | Path | None = None,
     ) -> FlightResult:
         """Fly ``cycles`` wingbeats; the :class:`FlightResult` carries a :class:`ControlRecord`.
 
@@ -272,10 +200,17 @@ class ClosedLoopFlight:
         start values and the controller not called, then released at the orbit's start. The
         full model's plates, which start from rest, build their wake meanwhile, so the released
         body meets a developed wake, not the starting vortices (docs/flight_control.md).
+
+        ``checkpoint``: save the run there after every wingbeat and continue from it if it
+        exists (:mod:`.loopcheckpoint`: the same bits as a run never interrupted); the
+        controller needs ``state()`` and ``restore()`` (the built-in ones have them).
         """
         if int(cycles) != cycles or cycles < 1:
             raise InputError("cycles", f"must be an integer >= 1, got {cycles}")
         W, path = self._tether(int(cycles), tethered_cycles, start)
+        ck = None if checkpoint is None else Path(checkpoint)
+        if ck is not None:
+            check_checkpointable(self.controller)
         f = self.flight
         wall = _time.perf_counter()
         u0 = np.zeros(len(INPUTS)) if start is None else np.asarray(start[1], dtype=float)
@@ -283,13 +218,72 @@ class ClosedLoopFlight:
         self.loads = loads  # the last run's load model (the lockstep plates' history)
         N, h = f.steps_per_cycle, f.h
         n = int(cycles) * N
+        ident = loop_identity(self.controller, self.latency_s, self.blend_fraction, self.kicks, W, start)
         samples: list[tuple[float, FloatArray, dict[str, float]]] = []
+        post, sample = self._hooks(schedule, motion, loads, system, samples, n, W, path)
+        if start is None:
+            Pi = f.start_impulse()
+            st0 = initial_state(f, Pi)
+        else:
+            st0 = fly_state(f, system, motion, 0.0, start[0])
+            Pi = system.impulse(0.0, *st0)
+        start_plates = getattr(loads, "start", None)
+        if start_plates is not None:  # lockstep loads: plates at rest for a run of n steps
+            start_plates(n * h)
+        st: State
+        if ck is not None and ck.exists():
+            i, (x, R, V), recorded, Pi, extra = load_checkpoint(ck, f, n, loads, ident)
+            st = (x, R, V)
+            samples += restore_loop(extra, schedule, self.controller)
+            motion.changed()
+            out, record = f.recorder(system, loads, n, progress, recorded)
+        else:
+            i, st = 0, (st0 if W else sample(0, 0.0, st0))
+            out, record = f.recorder(system, loads, n, progress)
+            record(0, 0.0, *st)
+        while i < n:
+            _, *xrv = integrate(
+                system.accelerations,
+                0.0,
+                *st,
+                h,
+                N,
+                post_step=post,
+                record=records_after(i, record),
+                first_step=i,
+            )
+            st, i = (xrv[0], xrv[1], xrv[2]), i + N
+            if ck is not None:
+                extra = loop_state(schedule, samples, self.controller)
+                save_checkpoint(ck, f, n, i, st, out, Pi, loads=loads, identity=ident, extra=extra)
+        result = f.result(out, cycles, _time.perf_counter() - wall, Pi, motion=motion)
+        result.control = ControlRecord.of(result.t, schedule, samples, self.kicks)
+        result.info.update(self._info(), tethered_cycles=W)
+        return result
+
+    def _hooks(
+        self,
+        schedule: InputSchedule,
+        motion: ControlledMotion,
+        loads: CoupledQuasiSteadyLoads | LockstepFullLoads,
+        system: MultibodySystem,
+        samples: list[tuple[float, FloatArray, dict[str, float]]],
+        n: int,
+        W: int,
+        path: list[BodyState],
+    ) -> tuple[
+        Callable[[float, FloatArray, FloatArray, FloatArray], State], Callable[[int, float, State], State]
+    ]:
+        """``(post_step, sample)`` of :meth:`run`: the integrator's hook (projection, the
+        tether, the wingbeat boundaries) and the kicks and controller sample at wingbeat ``k``."""
+        f = self.flight
+        N, h = f.steps_per_cycle, f.h
+        jumped = getattr(loads, "state_jumped", None)
 
         def sample(k: int, t: float, st: State) -> State:
             for kick in self.kicks:
                 if kick.cycle == k:
-                    st = _kicked(f, system, motion, t, st, kick)
-                    jumped = getattr(loads, "state_jumped", None)
+                    st = apply_kick(f, system, motion, t, st, kick)
                     if jumped is not None:
                         jumped()
             if self.controller is None:
@@ -308,27 +302,11 @@ class ClosedLoopFlight:
             i = round(t / h)
             if i <= W * N and W:  # tethered: back on the orbit (at i = W N its start)
                 st = self.held(system, motion, path, t)
-                jumped = getattr(loads, "state_jumped", None)
                 if i == W * N and jumped is not None:  # released: no extrapolation across it
                     jumped()
             return sample(i // N, t, st) if i % N == 0 and W * N <= i < n else st
 
-        if start is None:
-            Pi = f.start_impulse()
-            st0 = initial_state(f, Pi)
-        else:
-            st0 = fly_state(f, system, motion, 0.0, start[0])
-            Pi = system.impulse(0.0, *st0)
-        start_plates = getattr(loads, "start", None)
-        if start_plates is not None:  # lockstep loads: plates at rest for a run of n steps
-            start_plates(n * h)
-        st0 = st0 if W else sample(0, 0.0, st0)
-        out, record = f.recorder(system, loads, n, progress)
-        integrate(system.accelerations, 0.0, *st0, h, n, post_step=post, record=record)
-        result = f.result(out, cycles, _time.perf_counter() - wall, Pi, motion=motion)
-        result.control = ControlRecord.of(result.t, schedule, samples, self.kicks)
-        result.info.update(self._info(), tethered_cycles=W)
-        return result
+        return post, sample
 
     def _tether(
         self, cycles: int, tethered_cycles: int, start: tuple[BodyState, ArrayLike] | None

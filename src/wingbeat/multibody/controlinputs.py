@@ -101,6 +101,10 @@ class InputSchedule:
         self._starts.append(float(t_start_s))
         self._blends.append((float(duration_s), self.final, u))
 
+    def blends(self) -> list[tuple[float, float, FloatArray]]:
+        """Every blend added, in order: ``(t_start_s, duration_s, u_to)`` (what :meth:`add` took)."""
+        return [(t, d, u1) for t, (d, _, u1) in zip(self._starts, self._blends, strict=True)]
+
     def value(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Inputs (rad), their rates (rad/s) and accelerations (rad/s^2) at time ``t``."""
         j = bisect.bisect_right(self._starts, t) - 1

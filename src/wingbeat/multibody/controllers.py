@@ -199,6 +199,14 @@ class PIController:
         """The integral states (angle errors in rad, height error in m) at the last sample."""
         return dict(self._last)
 
+    def state(self) -> dict[str, FloatArray]:
+        """Nothing to keep between wingbeats: the angle errors are the integrals of the rates
+        (for :mod:`.loopcheckpoint`)."""
+        return {}
+
+    def restore(self, state: dict[str, FloatArray]) -> None:
+        """Take :meth:`state` back (nothing)."""
+
 
 class LQRWeighting(str, Enum):
     """Bryson maxima of :func:`design_lqr` (the cost ``sum (z_i / zmax_i)^2 + sum (du / umax)^2``).
@@ -292,6 +300,16 @@ class LQRController:
             self.sums = self.sums + z[list(INTEGRATED)]
         u: FloatArray = self.trim.inputs + du
         return u
+
+    def state(self) -> dict[str, FloatArray]:
+        """The register of issued inputs and the error sums (for :mod:`.loopcheckpoint`)."""
+        return {"register": self.register.copy()} | ({} if self.sums is None else {"sums": self.sums.copy()})
+
+    def restore(self, state: dict[str, FloatArray]) -> None:
+        """Take :meth:`state` back."""
+        self.register = np.array(state["register"], dtype=float)
+        if self.sums is not None:
+            self.sums = np.array(state["sums"], dtype=float)
 
     def memory(self) -> dict[str, float]:
         """The issued input deviations still in the pipeline (rad), newest first, and the error

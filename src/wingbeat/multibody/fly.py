@@ -34,7 +34,7 @@ from wingbeat.multibody.flyloads import (
 from wingbeat.multibody.flymodel import S_MIRROR, FlyConfig, fly_bodies, wing_relative_motion
 from wingbeat.multibody.flyresult import FlightResult, summarize, trajectory_dataset
 from wingbeat.multibody.flytrim import initial_state, periodic_initial_impulse, trimmed_initial_impulse
-from wingbeat.multibody.integrator import Record
+from wingbeat.multibody.integrator import Record, records_after
 from wingbeat.multibody.joints import FixedJoint, Joint, PrescribedJoint
 from wingbeat.multibody.wingpair import flight_pair
 
@@ -222,7 +222,7 @@ class FreeFlight:
         if start is not None:  # lockstep loads: plates at rest, for a run of n steps
             start(n * self.h)
         if ck is not None and ck.exists():
-            i, state, recorded, Pi = load_checkpoint(ck, self, n)
+            i, state, recorded, Pi, _ = load_checkpoint(ck, self, n)
             out, record = self.recorder(self.system, self.loads, n, progress, recorded)
         else:
             Pi = self.start_impulse(trim, impulse)
@@ -232,7 +232,9 @@ class FreeFlight:
         while i < n:
             k = min(N, n - i)
             x, R, V = state
-            _, x, R, V = self.system.simulate(0.0, x, R, V, self.h, k, record=_after(i, record), first_step=i)
+            _, x, R, V = self.system.simulate(
+                0.0, x, R, V, self.h, k, record=records_after(i, record), first_step=i
+            )
             state = (x, R, V)
             i += k
             if ck is not None:
@@ -360,13 +362,3 @@ class FreeFlight:
             info=self._info(cycles, wall, impulse),
             wing_length_m=self.case.morphology.wing_length_m,
         )
-
-
-def _after(first: int, record: Record) -> Record:
-    """``record`` for the steps after ``first`` (a chunk's starting state is recorded already)."""
-
-    def rec(j: int, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> None:
-        if j > first:
-            record(j, t, x, R, V)
-
-    return rec

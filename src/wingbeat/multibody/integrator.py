@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike
 
 from wingbeat.liegroup import FloatArray, dexpinv_apply, exp_so3
 
-__all__ = ["Accel", "PostStep", "Record", "State", "integrate", "mk_rk4_step"]
+__all__ = ["Accel", "PostStep", "Record", "State", "integrate", "mk_rk4_step", "records_after"]
 
 #: ``(x, R, V)``, shapes (k, 3), (k, 3, 3), (k, 6) (see the module docstring).
 State = tuple[FloatArray, FloatArray, FloatArray]
@@ -133,3 +133,13 @@ def integrate(
         if record is not None:
             record(i, t, x, R, V)
     return t, x, R, V
+
+
+def records_after(first: int, record: Record) -> Record:
+    """``record`` for the steps after ``first`` (a chunk's starting state is recorded already)."""
+
+    def rec(j: int, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> None:
+        if j > first:
+            record(j, t, x, R, V)
+
+    return rec

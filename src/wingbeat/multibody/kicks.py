@@ -5,12 +5,20 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from wingbeat.errors import InputError
+from wingbeat.liegroup import SO3
+from wingbeat.multibody.bodystate import BodyState, State, fly_state
 
-__all__ = ["AXES", "Kick", "parse_kick"]
+if TYPE_CHECKING:
+    from wingbeat.multibody.dae import MultibodySystem
+    from wingbeat.multibody.fly import FreeFlight
+    from wingbeat.multibody.flygrid import Motion
+
+__all__ = ["AXES", "Kick", "apply_kick", "parse_kick"]
 
 #: Body axes of kicks and attitude errors: roll about x (forward), pitch about y (to the right
 #: wing; pitch > 0 is nose down), yaw about z (up).
@@ -64,3 +72,25 @@ def parse_kick(text: str) -> Kick:
         raise InputError("--perturb", f"not a number: {m.group(2)!r}") from None
     kind, scale = _UNITS[m.group(3)]
     return Kick(m.group(1), kind, value * scale, int(m.group(4)))
+
+
+def apply_kick(
+    flight: FreeFlight, system: MultibodySystem, motion: Motion, t: float, state: State, kick: Kick
+) -> State:
+    """``state`` after ``kick`` (see :class:`Kick`)."""
+    x, R, V = state
+    body = BodyState.of(0, t, x, R, V)
+    e = np.eye(3)[AXES.index(kick.axis)]
+    if kick.kind == "angle":
+        Rk = body.attitude @ SO3.exp(kick.value * e).matrix  # about the body axis
+        body = BodyState(0, t, body.position_m, Rk, body.velocity_m_s, body.omega_rad_s)
+        return fly_state(flight, system, motion, t, body)
+    if kick.kind == "rate":
+        body = BodyState(
+            0, t, body.position_m, body.attitude, body.velocity_m_s, body.omega_rad_s + kick.value * e
+        )
+        return fly_state(flight, system, motion, t, body)
+    V = V.copy()  # angular impulse on the body: M dV = dP, then the joints share it (projection in M)
+    M, _ = system.inertia(t)
+    V[0] += np.linalg.solve(M[0], np.concatenate([np.zeros(3), kick.value * e]))
+    return system.project(t, x, R, V)

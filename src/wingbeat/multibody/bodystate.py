@@ -1,0 +1,75 @@
+"""The main body's state at a wingbeat start (what a controller is given), and the whole fly's
+multibody state with the body in it (the wings on their joints)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from wingbeat.liegroup import SO3, FloatArray
+from wingbeat.multibody.flytrim import fly_pose
+
+if TYPE_CHECKING:
+    from wingbeat.multibody.dae import MultibodySystem
+    from wingbeat.multibody.fly import FreeFlight
+    from wingbeat.multibody.flygrid import Motion
+
+__all__ = ["BodyState", "State", "fly_state"]
+
+#: The multibody state ``(x, R, V)``.
+State = tuple[FloatArray, FloatArray, FloatArray]
+
+
+@dataclass(frozen=True)
+class BodyState:
+    """The main body's state at the start of a wingbeat (what a controller is given).
+
+    Attributes
+    ----------
+    cycle : int
+        Wingbeat index k (the state is at ``t_s = k T``).
+    t_s : float
+    position_m : (3,) centre of mass of the main body, inertial frame
+    attitude : (3, 3) body axes in inertial axes
+    velocity_m_s : (3,) velocity of the body's centre of mass, inertial frame
+    omega_rad_s : (3,) angular velocity, body axes
+    """
+
+    cycle: int
+    t_s: float
+    position_m: FloatArray
+    attitude: FloatArray
+    velocity_m_s: FloatArray
+    omega_rad_s: FloatArray
+
+    @property
+    def rpy_rad(self) -> FloatArray:
+        """Roll, pitch, yaw (rad), ``Rz(yaw) Ry(pitch) Rx(roll)``."""
+        rpy: FloatArray = SO3(self.attitude).as_rpy()
+        return rpy
+
+    @classmethod
+    def of(cls, cycle: int, t: float, x: FloatArray, R: FloatArray, V: FloatArray) -> BodyState:
+        """The body's state in the multibody state ``(x, R, V)``."""
+        return cls(cycle, t, x[0].copy(), R[0].copy(), R[0] @ V[0, :3], V[0, 3:].copy())
+
+
+def fly_state(
+    flight: FreeFlight, system: MultibodySystem, motion: Motion, t: float, body: BodyState
+) -> State:
+    """The whole fly's multibody state with the main body in ``body`` at stage time ``t``: the
+    wings on their joints at ``motion``, their velocities those the joints impose."""
+    Rb = body.attitude
+    x, R = fly_pose(flight, motion, t, body.position_m, Rb)
+    V = np.zeros((3, 6))
+    vb = Rb.T @ body.velocity_m_s  # body axes
+    wb = body.omega_rad_s
+    V[0] = np.concatenate([vb, wb])
+    for side in (0, 1):
+        Rr, wr, _ = motion.at(side, t)
+        p = flight.config.joint(side)
+        V[1 + side, :3] = Rr.T @ (vb + np.cross(wb, p))
+        V[1 + side, 3:] = Rr.T @ wb + wr
+    return system.project(t, x, R, V)
