@@ -355,3 +355,38 @@ def test_interrupted_closed_loop_continues_with_the_same_bits(lin, tmp_path):
         other.run(5, start=L.trim.start(), checkpoint=ck)
     with pytest.raises(InputError, match=r"state\(\) and restore\(\)"):  # memory it cannot save
         ClosedLoopFlight(CASE, lambda s: np.zeros(4), steps_per_cycle=SPC).run(2, checkpoint=ck)
+
+
+def test_trim_step_from_a_wrong_point_lands_on_the_trim(lin):
+    """One Newton step from a linearisation about a point 0.6 deg of inputs off the trim
+    (forward differences, as on the plates) lands on the iterated trim to well under a
+    hundredth of that (the quadratic convergence of Newton)."""
+    from wingbeat.multibody.linearise import HoverTrim, trim_step
+
+    smap, L = lin
+    off = np.array([0.01, 0.0, 0.0, 0.01])
+    wrong = HoverTrim(L.trim.body, L.trim.inputs + off, float("nan"), 0)
+    body, u = trim_step(linearise(smap, wrong, 1e-4, central=False))
+    assert np.abs(u - L.trim.inputs).max() < 1e-2 * np.abs(off).max()
+    dz = to_vector(body, L.trim.body) - to_vector(L.trim.body, L.trim.body)
+    assert abs(dz[4]) < 1e-4  # pitch at phase 0 (rad)
+    assert abs(dz[10]) * T < 1e-4  # pitch rate, per wingbeat
+
+
+def test_tether_orbit_releases_the_body_in_the_start_state(lin):
+    """``tether_orbit``: held on that trim's orbit, released in ``start``'s state (here 3 deg
+    pitched from it, with other inputs)."""
+    smap, L = lin
+    fl = ClosedLoopFlight(CASE, steps_per_cycle=SPC)
+    path = fl.orbit(L.trim.start())
+    pitched = from_vector(to_vector(L.trim.body, L.trim.body) + np.eye(12)[4] * np.radians(3), L.trim.body)
+    u = L.trim.inputs + [0.01, 0, 0, 0]
+    r = fl.run(2, start=(pitched, u), tethered_cycles=1, tether_orbit=L.trim.start())
+    for i in range(SPC):
+        assert np.abs(r.body_position[i] - path[i].position_m).max() < 1e-12
+    assert np.abs(r.body_velocity[SPC] - pitched.velocity_m_s).max() < 1e-12
+    q = r.body_quaternion[SPC]
+    from wingbeat.liegroup import SO3
+
+    assert np.abs(SO3.from_quaternion(q).matrix - pitched.attitude).max() < 1e-12
+    assert np.abs(r.control.inputs[0] - u).max() == 0  # the wings flap with start's inputs

@@ -188,6 +188,7 @@ class ClosedLoopFlight:
         progress: Callable[[int, int], object] | None = None,
         tethered_cycles: int = 0,
         checkpoint: str | Path | None = None,
+        tether_orbit: tuple[BodyState, ArrayLike] | None = None,
     ) -> FlightResult:
         """Fly ``cycles`` wingbeats; the :class:`FlightResult` carries a :class:`ControlRecord`.
 
@@ -200,6 +201,10 @@ class ClosedLoopFlight:
         start values and the controller not called, then released at the orbit's start. The
         full model's plates, which start from rest, build their wake meanwhile, so the released
         body meets a developed wake, not the starting vortices (docs/flight_control.md).
+        ``tether_orbit``: the trimmed start whose quasi-steady orbit holds the body instead
+        (default ``start``); the wings then flap with ``start``'s inputs during the tether and
+        the body is released in ``start``'s state, e.g. a trim on the full model's plates
+        (:func:`~.linearise.trim_step`) whose own wingbeat is not a quasi-steady orbit.
 
         ``checkpoint``: save the run there after every wingbeat and continue from it if it
         exists (:mod:`.loopcheckpoint`: the same bits as a run never interrupted); the
@@ -207,7 +212,8 @@ class ClosedLoopFlight:
         """
         if int(cycles) != cycles or cycles < 1:
             raise InputError("cycles", f"must be an integer >= 1, got {cycles}")
-        W, path = self._tether(int(cycles), tethered_cycles, start)
+        W, path = self._tether(int(cycles), tethered_cycles, start, tether_orbit)
+        release = None if tether_orbit is None or start is None else start[0]
         ck = None if checkpoint is None else Path(checkpoint)
         if ck is not None:
             check_checkpointable(self.controller)
@@ -218,9 +224,11 @@ class ClosedLoopFlight:
         self.loads = loads  # the last run's load model (the lockstep plates' history)
         N, h = f.steps_per_cycle, f.h
         n = int(cycles) * N
-        ident = loop_identity(self.controller, self.latency_s, self.blend_fraction, self.kicks, W, start)
+        ident = loop_identity(
+            self.controller, self.latency_s, self.blend_fraction, self.kicks, W, (start, tether_orbit)
+        )
         samples: list[tuple[float, FloatArray, dict[str, float]]] = []
-        post, sample = self._hooks(schedule, motion, loads, system, samples, n, W, path)
+        post, sample = self._hooks(schedule, motion, loads, system, samples, n, W, path, release)
         if start is None:
             Pi = f.start_impulse()
             st0 = initial_state(f, Pi)
@@ -271,11 +279,13 @@ class ClosedLoopFlight:
         n: int,
         W: int,
         path: list[BodyState],
+        release: BodyState | None,
     ) -> tuple[
         Callable[[float, FloatArray, FloatArray, FloatArray], State], Callable[[int, float, State], State]
     ]:
         """``(post_step, sample)`` of :meth:`run`: the integrator's hook (projection, the
-        tether, the wingbeat boundaries) and the kicks and controller sample at wingbeat ``k``."""
+        tether and its release (in ``release``, else at the orbit's start), the wingbeat
+        boundaries) and the kicks and controller sample at wingbeat ``k``."""
         f = self.flight
         N, h = f.steps_per_cycle, f.h
         jumped = getattr(loads, "state_jumped", None)
@@ -302,6 +312,8 @@ class ClosedLoopFlight:
             i = round(t / h)
             if i <= W * N and W:  # tethered: back on the orbit (at i = W N its start)
                 st = self.held(system, motion, path, t)
+                if i == W * N and release is not None:
+                    st = fly_state(f, system, motion, t, replace(release, t_s=t))
                 if i == W * N and jumped is not None:  # released: no extrapolation across it
                     jumped()
             return sample(i // N, t, st) if i % N == 0 and W * N <= i < n else st
@@ -309,7 +321,11 @@ class ClosedLoopFlight:
         return post, sample
 
     def _tether(
-        self, cycles: int, tethered_cycles: int, start: tuple[BodyState, ArrayLike] | None
+        self,
+        cycles: int,
+        tethered_cycles: int,
+        start: tuple[BodyState, ArrayLike] | None,
+        orbit: tuple[BodyState, ArrayLike] | None = None,
     ) -> tuple[int, list[BodyState]]:
         """``(W, the orbit)`` of a tethered start (checked; ``(0, [])`` without one)."""
         W = int(tethered_cycles)
@@ -326,7 +342,7 @@ class ClosedLoopFlight:
             raise InputError(
                 "perturb", f"kick at wingbeat {early[0].cycle} falls in the tether (first {W} wingbeats)"
             )
-        return W, self.orbit(start)
+        return W, self.orbit(start if orbit is None else orbit)
 
     def _info(self) -> dict[str, object]:
         ctl = self.controller

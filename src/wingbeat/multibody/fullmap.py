@@ -55,6 +55,10 @@ class FullCoupledMap(WingbeatMap):
         the phase at which ``u_to`` blends in).
     tethered : int
         Wingbeats of wake built on the orbit before the released wingbeat (>= 1).
+    orbit : HoverTrim, optional
+        The quasi-steady trim whose orbit holds the body in the tether (default ``trim``), the
+        wings flapping with ``trim``'s inputs: for a ``trim`` on the plates
+        (:func:`~.linearise.trim_step`), whose wingbeat is no quasi-steady orbit.
     """
 
     def __init__(
@@ -65,11 +69,13 @@ class FullCoupledMap(WingbeatMap):
         blend_fraction: float = 0.5,
         latency_s: float = 0.0,
         tethered: int = 3,
+        orbit: HoverTrim | None = None,
     ):
         if int(tethered) != tethered or tethered < 1:
             raise InputError("tethered", f"must be an integer >= 1 wingbeats, got {tethered}")
         super().__init__(case, steps_per_cycle, blend_fraction, latency_s, aero="full-coupled")
         self.trim = trim
+        self.orbit_trim = trim if orbit is None else orbit
         self.tethered = int(tethered)
         self.wake: dict[str, np.ndarray] | None = None
 
@@ -78,7 +84,7 @@ class FullCoupledMap(WingbeatMap):
         if self.wake is None:
             f = self.loop.flight
             N = f.steps_per_cycle
-            path = self.loop.orbit(self.trim.start())
+            path = self.loop.orbit(self.orbit_trim.start())
             _, motion, loads, system = self.loop.build(self.trim.inputs)
             assert isinstance(loads, LockstepFullLoads)
             loads.start(None)

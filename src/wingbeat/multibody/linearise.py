@@ -51,6 +51,7 @@ __all__ = [
     "StroboscopicMap",
     "linearise",
     "trim_hover",
+    "trim_step",
 ]
 
 #: The 12 state components of ``z`` (units: m, rad, m/s, rad/s).
@@ -230,6 +231,28 @@ def trim_hover(smap: StroboscopicMap, tol: float = 1e-9, iterations: int = 8) ->
     z[idx] = p[:4]
     u[[0, 3]] = p[4:]
     return HoverTrim(from_vector(z, _LEVEL), u, float(np.abs(r).max()), it)
+
+
+def trim_step(lin: Linearisation) -> tuple[BodyState, FloatArray]:
+    """One Newton step of :func:`trim_hover` on the map that ``lin`` linearises, from its
+    Jacobian (``A``, ``B``) and its residual at ``lin.trim`` (:attr:`Linearisation.offset`):
+    ``(body, inputs)`` that make the linearised map periodic (same unknowns and equations as
+    :func:`trim_hover`). For a map too costly to trim by iteration (:mod:`.fullmap`); its
+    residual is what the map itself gives there, which only a run of it tells."""
+    if lin.offset is None:
+        raise InputError(
+            "lin.offset", "a trim step needs the map's residual at the trim (linearise gives it)"
+        )
+    idx = [4, 6, 8, 10]  # pitch, vx, vz, q (plus stroke offset, amplitude)
+    rows = list(LONGITUDINAL)
+    J = np.hstack([(lin.A - np.eye(12))[np.ix_(rows, idx)], lin.B[np.ix_(rows, [0, 3])]])
+    dp = np.linalg.solve(J, -lin.offset[rows])
+    ref = lin.trim.body
+    z = to_vector(ref, ref)
+    z[idx] += dp[:4]
+    u = lin.trim.inputs.copy()
+    u[[0, 3]] += dp[4:]
+    return from_vector(z, ref), u
 
 
 @dataclass(frozen=True)

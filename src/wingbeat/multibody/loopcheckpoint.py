@@ -12,7 +12,7 @@ recorded, the plates' wakes, and what only a closed loop has, the loop's memory:
   controller without them cannot be checkpointed and is refused before the run).
 
 The continued run gives the bits of the run never interrupted (tested). A checkpoint of another
-loop (controller type and gains, latency, blend, kicks, tether, start) is refused, as one of
+loop (controller type and gains, latency, blend, kicks, tether, start, the tether's orbit) is refused, as one of
 another flight is.
 """
 
@@ -60,9 +60,10 @@ def loop_identity(
     blend_fraction: float,
     kicks: Sequence[Kick],
     tethered: int,
-    start: tuple[BodyState, Any] | None,
+    starts: Sequence[tuple[BodyState, Any] | None],
 ) -> str:
-    """The loop's settings, as a text that a continued run must match."""
+    """The loop's settings, as a text that a continued run must match (``starts``: the run's
+    start and its tether's orbit)."""
     gains = getattr(controller, "K", getattr(controller, "G", None))
     parts: list[str] = [
         type(controller).__name__,
@@ -72,7 +73,10 @@ def loop_identity(
         repr([(k.axis, k.kind, k.value, k.cycle) for k in kicks]),
         str(tethered),
     ]
-    if start is not None:
+    for start in starts:
+        if start is None:
+            parts.append("-")
+            continue
         b, u = start
         for a in (b.position_m, b.attitude, b.velocity_m_s, b.omega_rad_s, np.asarray(u, dtype=float)):
             parts.append(np.asarray(a, dtype=float).tobytes().hex())
