@@ -19,6 +19,12 @@ Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, n
    Each run prints the state at every wingbeat start and saves ``<label>.json`` and its
    trajectory folder. ``--lateral-from-qs``: the design's lateral block (roll, yaw, sideslip)
    from the quasi-steady map, the longitudinal one from the plates.
+3. ``hover100``: the issue's 100-wingbeat hover, from a trim on the plates (one Newton step on
+   the plates' linearisation, :func:`wingbeat.multibody.linearise.trim_step`; the tether holds
+   the quasi-steady orbit, the wings flap with the plates' trim inputs, the body is released
+   in the plates' trim state), the LQR's reference that trim. Its first released wingbeat is
+   open loop (one wingbeat of latency), so its change is the trim's residual on the plates.
+   Checkpointed every wingbeat (``hover100-checkpoint.npz``): run the script again to go on.
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ import json
 import math
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -34,27 +41,32 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from wingbeat.cases import load_case
-from wingbeat.multibody.closedloop import ClosedLoopFlight, parse_kick
+from wingbeat.liegroup import SO3
+from wingbeat.multibody.closedloop import BodyState, ClosedLoopFlight, parse_kick
 from wingbeat.multibody.controllers import LQRController, LQRWeighting, closed_loop_eigenvalues, design_lqr
 from wingbeat.multibody.controlmetrics import recovery
 from wingbeat.multibody.fullmap import FullCoupledMap
 from wingbeat.multibody.linearise import (
     LATERAL,
     LONGITUDINAL,
+    HoverTrim,
     Linearisation,
     StroboscopicMap,
     linearise,
     to_vector,
     trim_hover,
+    trim_step,
 )
 
-#: label -> (latency s or None for one wingbeat, blend, kick, weighting, wingbeats after the release)
+#: label -> (latency s or None for one wingbeat, blend, kick, weighting, wingbeats after the
+#: release, trimmed on the plates)
 RUNS = {
-    "hover": (None, 0.5, None, LQRWeighting.HOVER, 12),
-    "pitch40_1wb": (None, 0.5, "pitch:40deg@cycle{k}", LQRWeighting.ATTITUDE, 10),
-    "roll100_1wb": (None, 0.5, "roll:100deg@cycle{k}", LQRWeighting.ATTITUDE, 10),
-    "pitch40": (10e-3, 0.3, "pitch:40deg@cycle{k}", LQRWeighting.ATTITUDE, 12),
-    "roll100": (5e-3, 0.15, "roll:100deg@cycle{k}", LQRWeighting.ATTITUDE, 12),
+    "hover": (None, 0.5, None, LQRWeighting.HOVER, 12, False),
+    "pitch40_1wb": (None, 0.5, "pitch:40deg@cycle{k}", LQRWeighting.ATTITUDE, 10, False),
+    "roll100_1wb": (None, 0.5, "roll:100deg@cycle{k}", LQRWeighting.ATTITUDE, 10, False),
+    "pitch40": (10e-3, 0.3, "pitch:40deg@cycle{k}", LQRWeighting.ATTITUDE, 12, False),
+    "roll100": (5e-3, 0.15, "roll:100deg@cycle{k}", LQRWeighting.ATTITUDE, 12, False),
+    "hover100": (None, 0.5, None, LQRWeighting.HOVER, 100, True),
 }
 
 
@@ -135,11 +147,15 @@ def _hybrid(full: Linearisation, qs: Linearisation) -> Linearisation:
 
 def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearisation]) -> None:
     T, R = case.kinematics.period_s, case.morphology.wing_length_m
-    lat, blend, kick_text, weighting, after = RUNS[label]
+    lat, blend, kick_text, weighting, after, on_plates = RUNS[label]
     lat = T if lat is None else lat
     lin = lins[f"{lat:.6g}"]
     K = design_lqr(lin, R, weighting=weighting, integral_wingbeats=5.0)
     radius = float(np.abs(closed_loop_eigenvalues(lin, K)).max())
+    qs_trim = lin.trim
+    if on_plates:  # the reference and the start: the plates' trim (first order), K unchanged
+        body, u = trim_step(lin)  # the longitudinal block: the plates' in the hybrid too
+        lin = replace(lin, trim=HoverTrim(body, u, float("nan"), 1))
     inner = LQRController(K, lin)
     trim = lin.trim
     wall = time.perf_counter()
@@ -162,6 +178,8 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
         return u
 
     logged.memory = inner.memory  # type: ignore[attr-defined]
+    logged.state = inner.state  # type: ignore[attr-defined]  # (the checkpoint keeps its memory)
+    logged.restore = inner.restore  # type: ignore[attr-defined]
     kicks = [parse_kick(kick_text.format(k=W + 2))] if kick_text else []
     fl = ClosedLoopFlight(
         case,
@@ -172,8 +190,15 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
         kicks=kicks,
         aero="full-coupled",
     )
-    res = fl.run(W + after, start=trim.start(), tethered_cycles=W)
+    res = fl.run(
+        W + after,
+        start=trim.start(),
+        tethered_cycles=W,
+        tether_orbit=qs_trim.start(),
+        checkpoint=out / f"{label}-checkpoint.npz" if on_plates else None,
+    )
     res.save(out / label)
+    rows = _starts(res, trim, T, R)  # (printed ones may start at a checkpoint)
     free = res.t >= W * T - 1e-12 * T
     pos = np.abs(res.body_position[free] - trim.body.position_m).max() / R
     entry: dict[str, object] = {
@@ -184,6 +209,11 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
         "wingbeat_starts": rows,
         "max_position_error_R_after_release": float(pos),
         "wall_s": time.perf_counter() - wall,
+        "trim_inputs_rad": trim.inputs.tolist(),
+        "qs_trim_inputs_rad": qs_trim.inputs.tolist(),
+        "trim_minus_qs_trim": (
+            to_vector(trim.body, qs_trim.body) - to_vector(qs_trim.body, qs_trim.body)
+        ).tolist(),
     }
     if kicks:
         rec = recovery(res, kicks[0])
@@ -194,6 +224,21 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
         }
     (out / f"{label}.json").write_text(json.dumps(entry, indent=1))
     print(label, json.dumps({k: v for k, v in entry.items() if k != "wingbeat_starts"}), flush=True)
+
+
+def _starts(res, trim, T: float, R: float) -> list[list[float]]:
+    """Wingbeat, position error (R), attitude error (deg) and issued input change (deg) at
+    every controller sample (the wingbeat starts from the release)."""
+    h = float(res.t[1] - res.t[0])
+    rows = []
+    for j, ts in enumerate(res.control.sample_t):
+        i = int(round(ts / h))
+        Rm = SO3.from_quaternion(res.body_quaternion[i]).matrix
+        b = BodyState(0, ts, res.body_position[i], Rm, res.body_velocity[i], res.body_omega[i])
+        z = to_vector(b, trim.body) - to_vector(trim.body, trim.body)
+        du = res.control.commanded[j] - trim.inputs
+        rows.append([round(ts / T), *(z[:3] / R), *np.degrees(z[3:6]), *np.degrees(du)])
+    return rows
 
 
 def main() -> None:
