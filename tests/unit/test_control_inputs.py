@@ -90,3 +90,29 @@ def test_angles_between_stages_agree_with_the_stage_lookup():
         for j, t in enumerate(times):
             at = m.angles_at(float(t))[side]
             np.testing.assert_allclose([f[j] for f in over], at, rtol=1e-13, atol=1e-9)
+
+
+@pytest.mark.parametrize("blends", [0, 3])
+def test_loop_state_round_trip_rebuilds_the_schedule_and_samples(blends):
+    """What a closed-loop checkpoint saves of the loop (no blend yet, as in a tether, or some)
+    rebuilds a schedule with the same values at every time, and the samples to the bit."""
+    import json
+
+    from wingbeat.multibody.loopcheckpoint import loop_state, restore_loop
+
+    u0 = np.array([0.01, 0.0, -0.02, 0.1 / 3])
+    a = InputSchedule(u0)
+    samples = []
+    for k in range(blends):
+        u = u0 + 0.1 * np.sin(np.arange(4) + k) / 7
+        a.add(0.01 * k + 0.003, 0.004, u)
+        samples.append((0.01 * k, u, {"x": 1 / (k + 3)}))
+    saved = {k: np.array(v) for k, v in loop_state(a, samples, None).items()}
+    json.loads(str(saved["samples"]))  # plain JSON
+    b = InputSchedule(u0)
+    back = restore_loop(saved, b, None)
+    for t in np.linspace(0, 0.04, 81):
+        assert all(np.array_equal(x, y) for x, y in zip(a.value(t), b.value(t), strict=True))
+    assert len(back) == blends
+    for (t1, u1, m1), (t2, u2, m2) in zip(samples, back, strict=True):
+        assert t1 == t2 and np.array_equal(u1, u2) and m1 == m2

@@ -91,7 +91,7 @@ def loop_state(
     out: dict[str, np.ndarray] = {
         "blend_start_s": np.array([b[0] for b in blends], dtype=float),
         "blend_duration_s": np.array([b[1] for b in blends], dtype=float),
-        "blend_to": np.array([b[2] for b in blends], dtype=float).reshape(len(blends), -1),
+        "blend_to": np.array([b[2] for b in blends], dtype=float).reshape(len(blends), len(schedule.initial)),
         "samples": np.array(
             json.dumps([[t, [float(v) for v in u], mem] for t, u, mem in samples]),
         ),
