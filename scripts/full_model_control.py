@@ -19,10 +19,11 @@ Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, n
    Each run prints the state at every wingbeat start and saves ``<label>.json`` and its
    trajectory folder. ``--lateral-from-qs``: the design's lateral block (roll, yaw, sideslip)
    from the quasi-steady map, the longitudinal one from the plates.
-3. ``hover100``: the issue's 100-wingbeat hover, from a trim on the plates (one Newton step on
-   the plates' linearisation, :func:`wingbeat.multibody.linearise.trim_step`; the tether holds
-   the quasi-steady orbit, the wings flap with the plates' trim inputs, the body is released
-   in the plates' trim state), the LQR's reference that trim. Its first released wingbeat is
+3. ``hover100``: the issue's 100-wingbeat hover, from a trim on the plates (Broyden from the
+   plates' linearisation, :func:`wingbeat.multibody.fullmap.trim_on_plates`, 3 evaluations;
+   ``plates_trim.json``; the tether holds the quasi-steady orbit, the wings flap with the
+   plates' trim inputs, the body is released in the plates' trim state), the LQR's reference
+   that trim. Its first released wingbeat is
    open loop (one wingbeat of latency), so its change is the trim's residual on the plates.
    Checkpointed every wingbeat (``hover100-checkpoint.npz``): run the script again to go on.
 """
@@ -45,7 +46,7 @@ from wingbeat.liegroup import SO3
 from wingbeat.multibody.closedloop import BodyState, ClosedLoopFlight, parse_kick
 from wingbeat.multibody.controllers import LQRController, LQRWeighting, closed_loop_eigenvalues, design_lqr
 from wingbeat.multibody.controlmetrics import recovery
-from wingbeat.multibody.fullmap import FullCoupledMap
+from wingbeat.multibody.fullmap import FullCoupledMap, trim_on_plates, trim_point
 from wingbeat.multibody.linearise import (
     LATERAL,
     LONGITUDINAL,
@@ -55,7 +56,6 @@ from wingbeat.multibody.linearise import (
     linearise,
     to_vector,
     trim_hover,
-    trim_step,
 )
 
 #: label -> (latency s or None for one wingbeat, blend, kick, weighting, wingbeats after the
@@ -153,9 +153,8 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
     K = design_lqr(lin, R, weighting=weighting, integral_wingbeats=5.0)
     radius = float(np.abs(closed_loop_eigenvalues(lin, K)).max())
     qs_trim = lin.trim
-    if on_plates:  # the reference and the start: the plates' trim (first order), K unchanged
-        body, u = trim_step(lin)  # the longitudinal block: the plates' in the hybrid too
-        lin = replace(lin, trim=HoverTrim(body, u, float("nan"), 1))
+    if on_plates:  # the reference and the start: the plates' own trim, K unchanged
+        lin = replace(lin, trim=_plates_trim(case, spc, W, out, lin))
     inner = LQRController(K, lin)
     trim = lin.trim
     wall = time.perf_counter()
@@ -224,6 +223,40 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
         }
     (out / f"{label}.json").write_text(json.dumps(entry, indent=1))
     print(label, json.dumps({k: v for k, v in entry.items() if k != "wingbeat_starts"}), flush=True)
+
+
+def _plates_trim(case, spc: int, W: int, out: Path, lin: Linearisation) -> HoverTrim:
+    """The hover trim on the plates (:func:`trim_on_plates`, 3 evaluations of W + 1 wingbeats
+    each, from the linearisation's Jacobian and offset: its longitudinal block is the plates'
+    in the hybrid too); saved to ``plates_trim.json`` and read back."""
+    path = out / "plates_trim.json"
+    if path.exists():
+        d = json.loads(path.read_text())
+        body, u = trim_point(lin.trim, np.array(d["unknowns"]))
+        return HoverTrim(body, u, d["residual"], d["evaluations"])
+    wall = time.perf_counter()
+
+    def report(p, r):
+        print(
+            f"plates trim: unknowns {np.round(p, 6).tolist()} residual {np.round(r, 5).tolist()} "
+            f"({time.perf_counter() - wall:.0f} s)",
+            flush=True,
+        )
+
+    fmap = FullCoupledMap(case, lin.trim, spc, tethered=W)
+    pt = trim_on_plates(fmap, lin, evaluations=3, report=report)
+    best = min(pt.history, key=lambda h: float(np.abs(h[1]).max()))
+    entry = {
+        "unknowns": best[0].tolist(),
+        "residual": pt.trim.residual,
+        "evaluations": pt.trim.iterations,
+        "history": [[p.tolist(), r.tolist()] for p, r in pt.history],
+        "unknown_names": ["pitch_rad", "vx_m_s", "vz_m_s", "q_rad_s", "stroke_offset_rad", "amplitude_rad"],
+        "residual_rows": ["x", "z", "pitch", "vx", "vz", "q"],
+        "wall_s": time.perf_counter() - wall,
+    }
+    path.write_text(json.dumps(entry, indent=1))
+    return pt.trim
 
 
 def _starts(res, trim, T: float, R: float) -> list[list[float]]:

@@ -357,20 +357,37 @@ def test_interrupted_closed_loop_continues_with_the_same_bits(lin, tmp_path):
         ClosedLoopFlight(CASE, lambda s: np.zeros(4), steps_per_cycle=SPC).run(2, checkpoint=ck)
 
 
-def test_trim_step_from_a_wrong_point_lands_on_the_trim(lin):
-    """One Newton step from a linearisation about a point 0.6 deg of inputs off the trim
-    (forward differences, as on the plates) lands on the iterated trim to well under a
-    hundredth of that (the quadratic convergence of Newton)."""
-    from wingbeat.multibody.linearise import HoverTrim, trim_step
+def test_trim_step_and_broyden_from_a_wrong_point_land_on_the_trim(lin):
+    """From a linearisation about a point 0.6 deg of inputs off the trim (forward differences,
+    as on the plates): one Newton step (trim_step) lands on the iterated trim to well under a
+    hundredth of that (Newton's quadratic convergence), and Broyden's updates, each one run
+    of the map, go on to below 1e-8 rad."""
+    from wingbeat.multibody.fullmap import broyden, trim_point, trim_step
+    from wingbeat.multibody.linearise import HoverTrim, scales
 
     smap, L = lin
     off = np.array([0.01, 0.0, 0.0, 0.01])
     wrong = HoverTrim(L.trim.body, L.trim.inputs + off, float("nan"), 0)
-    body, u = trim_step(linearise(smap, wrong, 1e-4, central=False))
+    lw = linearise(smap, wrong, 1e-4, central=False)
+    body, u = trim_step(lw)
     assert np.abs(u - L.trim.inputs).max() < 1e-2 * np.abs(off).max()
     dz = to_vector(body, L.trim.body) - to_vector(L.trim.body, L.trim.body)
     assert abs(dz[4]) < 1e-4  # pitch at phase 0 (rad)
     assert abs(dz[10]) * T < 1e-4  # pitch rate, per wingbeat
+    sc, rows = scales(smap), list(LONGITUDINAL)
+
+    def residual(p):
+        b, uu = trim_point(wrong, p)
+        return ((to_vector(smap(b, uu), b) - to_vector(b, b)) / sc)[rows]
+
+    J = (
+        np.hstack([(lw.A - np.eye(12))[np.ix_(rows, [4, 6, 8, 10])], lw.B[np.ix_(rows, [0, 3])]])
+        / sc[rows, None]
+    )
+    hist = broyden(residual, J, lw.offset[rows] / sc[rows], 4, 1e-12)
+    assert np.abs(trim_point(wrong, hist[1][0])[1] - u).max() < 1e-14  # its first step is trim_step's
+    _, u_end = trim_point(wrong, hist[-1][0])
+    assert np.abs(u_end - L.trim.inputs).max() < 1e-8, np.abs(u_end - L.trim.inputs).max()
 
 
 def test_tether_orbit_releases_the_body_in_the_start_state(lin):

@@ -11,6 +11,7 @@ the model's convergence (docs/full_model.md).
 """
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -236,3 +237,48 @@ def test_interrupted_closed_loop_on_the_plates_continues_with_the_same_bits(tmp_
         assert np.array_equal(getattr(whole, name), getattr(again, name)), name
     assert np.array_equal(whole.control.commanded, again.control.commanded)
     assert whole.control.commanded[-1, 1] == pytest.approx(trim.inputs[1] + 0.1)  # its 2nd call
+
+
+def test_trim_on_plates_evaluates_the_released_wingbeat_of_its_own_tether():
+    """trim_on_plates' evaluation (the wake built with the point's inputs on the QS orbit, the
+    body released in the point's state) against an independent path: ClosedLoopFlight.run
+    with tether_orbit, no controller. Wake unmanaged (as in the map test above)."""
+    from wingbeat.multibody.closedloop import ClosedLoopFlight
+    from wingbeat.multibody.fullmap import FullCoupledMap, trim_on_plates, trim_point
+    from wingbeat.multibody.linearise import (
+        LONGITUDINAL,
+        StroboscopicMap,
+        linearise,
+        scales,
+        to_vector,
+        trim_hover,
+    )
+
+    case = load_case("fruitfly-earth").with_updates(full_model={**SMALL, "merge_tolerance": 0.0})
+    smap = StroboscopicMap(case, steps_per_cycle=32, added_inertia=True)
+    trim = trim_hover(smap)
+    fmap = FullCoupledMap(case, trim, steps_per_cycle=32, tethered=1)
+    qs = linearise(smap, trim, 1e-4, central=False)  # the QS Jacobian stands in for the plates'
+    b1 = fmap(trim.body, trim.inputs)
+    lin = replace(qs, offset=to_vector(b1, trim.body) - to_vector(trim.body, trim.body))
+    seen = []
+    pt = trim_on_plates(fmap, lin, evaluations=1, report=lambda p, r: seen.append(r))
+    assert len(pt.history) == 2 and np.array_equal(seen[0], pt.history[1][1])
+    body, u = trim_point(trim, pt.history[1][0])
+    r = ClosedLoopFlight(case, steps_per_cycle=32, aero="full-coupled").run(
+        2, start=(body, u), tethered_cycles=1, tether_orbit=trim.start()
+    )
+    from wingbeat.liegroup import SO3
+
+    end = type(body)(
+        0,
+        r.t[64],
+        r.body_position[64],
+        SO3.from_quaternion(r.body_quaternion[64]).matrix,
+        r.body_velocity[64],
+        r.body_omega[64],
+    )
+    sc = scales(fmap)
+    expected = ((to_vector(end, body) - to_vector(body, body)) / sc)[list(LONGITUDINAL)]
+    assert np.abs(expected - pt.history[1][1]).max() < 1e-9 * np.abs(expected).max()
+    assert np.abs(pt.history[0][1]).max() > 1e-3  # the plates' offset from the QS trim is real

@@ -232,8 +232,8 @@ class ClosedLoopFlight:
         if start is None:
             Pi = f.start_impulse()
             st0 = initial_state(f, Pi)
-        else:
-            st0 = fly_state(f, system, motion, 0.0, start[0])
+        else:  # (tethered: from the orbit's start, which is start's own without tether_orbit)
+            st0 = fly_state(f, system, motion, 0.0, path[0] if W else start[0])
             Pi = system.impulse(0.0, *st0)
         start_plates = getattr(loads, "start", None)
         if start_plates is not None:  # lockstep loads: plates at rest for a run of n steps

@@ -20,7 +20,9 @@ wingbeats' loads scatter about it.
 
 from __future__ import annotations
 
-from dataclasses import replace
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -30,15 +32,28 @@ from wingbeat.liegroup import FloatArray
 from wingbeat.multibody.closedloop import BodyState, fly_state
 from wingbeat.multibody.flylockstep import LockstepFullLoads
 from wingbeat.multibody.integrator import integrate
-from wingbeat.multibody.linearise import WingbeatMap
+from wingbeat.multibody.linearise import (
+    LONGITUDINAL,
+    HoverTrim,
+    Linearisation,
+    WingbeatMap,
+    from_vector,
+    scales,
+    to_vector,
+)
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
     from wingbeat.case import Case
-    from wingbeat.multibody.linearise import HoverTrim
 
-__all__ = ["FullCoupledMap"]
+__all__ = ["FullCoupledMap", "PlatesTrim", "broyden", "trim_on_plates", "trim_point", "trim_step"]
+
+#: The unknowns of a hover trim (:func:`~.linearise.trim_hover`): pitch, vx, vz, q of ``z``,
+#: then the stroke offset and amplitude inputs; the equations are the longitudinal rows.
+_UNKNOWN_Z = [4, 6, 8, 10]
+_UNKNOWN_U = [0, 3]
+_ROWS = list(LONGITUDINAL)
 
 
 class FullCoupledMap(WingbeatMap):
@@ -115,3 +130,137 @@ class FullCoupledMap(WingbeatMap):
         t, x, R, V = system.simulate(0.0, *st, f.h, N, record=record, first_step=i0)
         self.calls += 1
         return BodyState.of(1, t, x, R, V)
+
+
+def _jacobian(lin: Linearisation) -> FloatArray:
+    """d(residual)/d(unknowns) of the trim from ``lin``: ``(A - I)`` on the unknown state
+    components and ``B`` on the two inputs, the longitudinal rows."""
+    J: FloatArray = np.hstack(
+        [(lin.A - np.eye(12))[np.ix_(_ROWS, _UNKNOWN_Z)], lin.B[np.ix_(_ROWS, _UNKNOWN_U)]]
+    )
+    return J
+
+
+def trim_point(ref: HoverTrim, p: FloatArray) -> tuple[BodyState, FloatArray]:
+    """The body state and inputs of the unknowns ``p``, relative to ``ref``."""
+    z = to_vector(ref.body, ref.body)
+    z[_UNKNOWN_Z] += p[:4]
+    u = ref.inputs.copy()
+    u[_UNKNOWN_U] += p[4:]
+    return from_vector(z, ref.body), u
+
+
+def trim_step(lin: Linearisation) -> tuple[BodyState, FloatArray]:
+    """One Newton step of :func:`~.linearise.trim_hover` on the map that ``lin`` linearises, from its
+    Jacobian (``A``, ``B``) and its residual at ``lin.trim`` (:attr:`Linearisation.offset`):
+    ``(body, inputs)`` that make the linearised map periodic (same unknowns and equations as
+    :func:`~.linearise.trim_hover`). For a map too costly to trim by iteration (:class:`FullCoupledMap`); its
+    residual is what the map itself gives there, which only a run of it tells."""
+    if lin.offset is None:
+        raise InputError(
+            "lin.offset", "a trim step needs the map's residual at the trim (linearise gives it)"
+        )
+    idx = [4, 6, 8, 10]  # pitch, vx, vz, q (plus stroke offset, amplitude)
+    rows = list(LONGITUDINAL)
+    J = np.hstack([(lin.A - np.eye(12))[np.ix_(rows, idx)], lin.B[np.ix_(rows, [0, 3])]])
+    dp = np.linalg.solve(J, -lin.offset[rows])
+    ref = lin.trim.body
+    z = to_vector(ref, ref)
+    z[idx] += dp[:4]
+    u = lin.trim.inputs.copy()
+    u[[0, 3]] += dp[4:]
+    return from_vector(z, ref), u
+
+
+@dataclass(frozen=True)
+class PlatesTrim:
+    """A hover trim on the plates (:func:`trim_on_plates`).
+
+    Attributes
+    ----------
+    trim : HoverTrim
+        The evaluated point of smallest residual (its ``residual`` in the units of
+        :func:`~.linearise.trim_hover`; ``iterations``: the map evaluations made).
+    history : list of (unknowns, residual)
+        Every point, the start (the quasi-steady trim, residual ``lin.offset``) first: the
+        unknowns (6,) relative to the quasi-steady trim (pitch rad, vx and vz m/s, q rad/s,
+        stroke offset and amplitude rad) and the residual's longitudinal rows (6,), scaled.
+    """
+
+    trim: HoverTrim
+    history: list[tuple[FloatArray, FloatArray]]
+
+
+def broyden(
+    residual: Callable[[FloatArray], FloatArray],
+    J: FloatArray,
+    r0: FloatArray,
+    evaluations: int,
+    tol: float,
+) -> list[tuple[FloatArray, FloatArray]]:
+    """Broyden's method ("good" update) from the unknowns 0 with residual ``r0`` and Jacobian
+    ``J``: at most ``evaluations`` calls of ``residual``, stopping below ``tol`` (largest
+    component); every point and its residual, the start first."""
+    p, r = np.zeros(len(r0)), np.asarray(r0, dtype=float)
+    J = np.array(J, dtype=float)
+    history = [(p, r)]
+    for _ in range(evaluations):
+        if np.abs(r).max() <= tol:
+            break
+        s = np.linalg.solve(J, -r)
+        p_new = p + s
+        r_new = residual(p_new)
+        J = J + np.outer(r_new - r - J @ s, s) / (s @ s)
+        p, r = p_new, r_new
+        history.append((p, r))
+    return history
+
+
+def trim_on_plates(
+    fmap: FullCoupledMap,
+    lin: Linearisation,
+    evaluations: int = 3,
+    tol: float = 1e-3,
+    report: Callable[[FloatArray, FloatArray], object] | None = None,
+) -> PlatesTrim:
+    """The periodic hover of the plates' map: Broyden's method on the unknowns of
+    :func:`~.linearise.trim_hover`, from the quasi-steady trim ``lin.trim`` with the Jacobian
+    and residual of ``lin`` (``linearise(fmap, trim, ...)``, its ``offset``); the first step is
+    :func:`trim_step`'s. Each evaluation builds the wake anew with the point's inputs (the body
+    held on the quasi-steady orbit of ``lin.trim``) and flies one released wingbeat from the
+    point's body state: ``fmap.tethered + 1`` wingbeats on the plates. A sustained input change
+    also changes the wake, which the linearisation (the wake built with the trim's inputs)
+    does not see, hence the updates. ``report(unknowns, residual)`` after each evaluation.
+    """
+    if lin.offset is None:
+        raise InputError("lin.offset", "a trim on the plates needs the map's residual at the trim")
+    if int(evaluations) != evaluations or evaluations < 1:
+        raise InputError("evaluations", f"must be an integer >= 1, got {evaluations}")
+    qs = lin.trim
+    sc = scales(fmap)
+    unknown = np.concatenate([sc[_UNKNOWN_Z], [1.0, 1.0]])
+
+    def residual(ph: FloatArray) -> FloatArray:
+        body, u = trim_point(qs, ph * unknown)
+        m = FullCoupledMap(
+            fmap.loop.flight.case,
+            HoverTrim(body, u, math.nan, 0),
+            fmap.loop.flight.steps_per_cycle,
+            fmap.blend_fraction,
+            fmap.latency_s,
+            fmap.tethered,
+            orbit=qs,
+        )
+        b1 = m(body, u)
+        r: FloatArray = ((to_vector(b1, body) - to_vector(body, body)) / sc)[_ROWS]
+        if report is not None:
+            report(ph * unknown, r)
+        return r
+
+    J = _jacobian(lin) * unknown[None, :] / sc[_ROWS, None]
+    history = broyden(residual, J, lin.offset[_ROWS] / sc[_ROWS], int(evaluations), tol)
+    history = [(ph * unknown, r) for ph, r in history]
+    best = min(range(len(history)), key=lambda i: float(np.abs(history[i][1]).max()))
+    body, u = trim_point(qs, history[best][0])
+    res = float(np.abs(history[best][1]).max())
+    return PlatesTrim(HoverTrim(body, u, res, len(history) - 1), history)

@@ -51,7 +51,6 @@ __all__ = [
     "StroboscopicMap",
     "linearise",
     "trim_hover",
-    "trim_step",
 ]
 
 #: The 12 state components of ``z`` (units: m, rad, m/s, rad/s).
@@ -186,7 +185,7 @@ class HoverTrim:
         return self.body, self.inputs
 
 
-def _scales(smap: Map) -> FloatArray:
+def scales(smap: Map) -> FloatArray:
     """Scale of each z component: R, 1 rad, R/T, 1/T (R the wing length, T the period)."""
     R = smap.loop.flight.case.morphology.wing_length_m
     T = smap.period_s
@@ -199,7 +198,7 @@ def trim_hover(smap: StroboscopicMap, tol: float = 1e-9, iterations: int = 8) ->
     f = smap.loop.flight
     x0, R0, V0 = f.initial_state(f.trimmed_initial_impulse())
     guess = BodyState.of(0, 0.0, x0, R0, V0)
-    sc = _scales(smap)
+    sc = scales(smap)
     idx = np.array([4, 6, 8, 10])  # unknowns: pitch, vx, vz, q (plus stroke offset, amplitude)
     rows = np.array(LONGITUDINAL)
     z = to_vector(guess, _LEVEL)
@@ -231,28 +230,6 @@ def trim_hover(smap: StroboscopicMap, tol: float = 1e-9, iterations: int = 8) ->
     z[idx] = p[:4]
     u[[0, 3]] = p[4:]
     return HoverTrim(from_vector(z, _LEVEL), u, float(np.abs(r).max()), it)
-
-
-def trim_step(lin: Linearisation) -> tuple[BodyState, FloatArray]:
-    """One Newton step of :func:`trim_hover` on the map that ``lin`` linearises, from its
-    Jacobian (``A``, ``B``) and its residual at ``lin.trim`` (:attr:`Linearisation.offset`):
-    ``(body, inputs)`` that make the linearised map periodic (same unknowns and equations as
-    :func:`trim_hover`). For a map too costly to trim by iteration (:mod:`.fullmap`); its
-    residual is what the map itself gives there, which only a run of it tells."""
-    if lin.offset is None:
-        raise InputError(
-            "lin.offset", "a trim step needs the map's residual at the trim (linearise gives it)"
-        )
-    idx = [4, 6, 8, 10]  # pitch, vx, vz, q (plus stroke offset, amplitude)
-    rows = list(LONGITUDINAL)
-    J = np.hstack([(lin.A - np.eye(12))[np.ix_(rows, idx)], lin.B[np.ix_(rows, [0, 3])]])
-    dp = np.linalg.solve(J, -lin.offset[rows])
-    ref = lin.trim.body
-    z = to_vector(ref, ref)
-    z[idx] += dp[:4]
-    u = lin.trim.inputs.copy()
-    u[[0, 3]] += dp[4:]
-    return from_vector(z, ref), u
 
 
 @dataclass(frozen=True)
@@ -385,12 +362,12 @@ def linearise(
     state_columns: FloatArray | None = None,
 ) -> Linearisation:
     """Finite-difference linearisation of ``smap`` about ``trim`` (steps ``step_scale`` times
-    the scales of :func:`_scales`; inputs ``input_step_rad``, default ``step_scale`` rad):
+    the scales of :func:`scales`; inputs ``input_step_rad``, default ``step_scale`` rad):
     central differences (35 runs of the map), or forward ones (18, for a costly map such as
     :class:`~.fullmap.FullCoupledMap`; the run at the trim itself gives :attr:`Linearisation.offset`
     either way). ``state_columns``: the ``A`` of another latency's linearisation of the same
     map, reused (the latency changes only P and Q)."""
-    eps = step_scale * _scales(smap)
+    eps = step_scale * scales(smap)
     ref = trim.body
     z1 = to_vector(smap(ref, trim.inputs), ref)
     base = None if central else z1
