@@ -17,6 +17,7 @@ of hovering insect flight. II. Morphological parameters", Phil. Trans. R. Soc. L
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, replace
 
@@ -153,7 +154,14 @@ class Morphology:
 
 
 def gauss_stations(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss-Legendre nodes and weights on rhat in [0, 1] for spanwise integrals."""
+    """Gauss-Legendre nodes and weights on rhat in [0, 1] for spanwise integrals (copies of
+    the cached rule: the coupled loads ask for it at every integrator stage)."""
+    x, w = _gauss_rule(int(n))
+    return x.copy(), w.copy()
+
+
+@functools.lru_cache(maxsize=32)
+def _gauss_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
     x, w = np.polynomial.legendre.leggauss(n)
     return 0.5 * (x + 1.0), 0.5 * w
 

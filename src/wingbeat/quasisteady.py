@@ -43,6 +43,7 @@ from wingbeat.frames import SectionFrame as SectionFrame  # re-exported: defined
 from wingbeat.frames import angle_of_attack as _section_angle_of_attack
 from wingbeat.frames import horizontal, horizontal_drag
 from wingbeat.kinematics import WingAngles, time_grid
+from wingbeat.liegroup import cross
 from wingbeat.morphology import Morphology, gauss_stations, r2_radius_hat
 from wingbeat.qs_coefficients import QuasiSteadyCoefficients as QuasiSteadyCoefficients
 from wingbeat.qs_coefficients import check_reynolds as check_reynolds
@@ -188,8 +189,8 @@ def _air_velocity(
     )
     # v_root + omega x (r e_span), projected on e_stroke and e_up (per time and station):
     # (omega x e_span) . e = omega . (e_span x e)
-    w_xi = np.einsum("ij,ij->i", omega, np.cross(frame.e_span, frame.e_stroke))
-    w_ze = np.einsum("ij,ij->i", omega, np.cross(frame.e_span, frame.e_up))
+    w_xi = np.einsum("ij,ij->i", omega, cross(frame.e_span, frame.e_stroke))
+    w_ze = np.einsum("ij,ij->i", omega, cross(frame.e_span, frame.e_up))
     v_xi = v_xi + _col(np.einsum("ij,ij->i", v_root, frame.e_stroke)) + _col(w_xi) * r
     v_ze = v_ze + _col(np.einsum("ij,ij->i", v_root, frame.e_up)) + _col(w_ze) * r
     return v_xi, v_ze, bd + _col(np.einsum("ij,ij->i", omega, frame.e_span))
@@ -250,7 +251,7 @@ def _span_integrals(
         force[name] = frame.to_body(fxi, fze)
         # moment about the joint: r e_span x F (pivot on the span axis) + pitch couple
         rf_xi, rf_ze = (fx * r) @ dr, (fz * r) @ dr
-        m = np.cross(frame.e_span, frame.to_body(rf_xi, rf_ze))
+        m = cross(frame.e_span, frame.to_body(rf_xi, rf_ze))
         mp_total = np.zeros_like(fxi) if mp is None else mp @ dr
         moment[name] = m + mp_total[:, None] * frame.e_span
         pitch[name] = mp_total

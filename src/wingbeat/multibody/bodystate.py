@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from wingbeat.liegroup import SO3, FloatArray
+from wingbeat.liegroup import SO3, FloatArray, cross
 from wingbeat.multibody.flytrim import fly_pose
 
 if TYPE_CHECKING:
@@ -70,6 +70,6 @@ def fly_state(
     for side in (0, 1):
         Rr, wr, _ = motion.at(side, t)
         p = flight.config.joint(side)
-        V[1 + side, :3] = Rr.T @ (vb + np.cross(wb, p))
+        V[1 + side, :3] = Rr.T @ (vb + cross(wb, p))
         V[1 + side, 3:] = Rr.T @ wb + wr
     return system.project(t, x, R, V)

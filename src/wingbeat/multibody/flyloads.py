@@ -34,7 +34,7 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from wingbeat.errors import InputError
-from wingbeat.liegroup import FloatArray
+from wingbeat.liegroup import FloatArray, cross
 from wingbeat.multibody.flygrid import Motion, WingMotion
 from wingbeat.multibody.flymodel import S_MIRROR, FlyConfig
 
@@ -268,8 +268,8 @@ class CoupledQuasiSteadyLoads:
         right, left = self.motion.angles_at(t)
         ang = WingAngles(*(np.array([r, l]) for r, l in zip(right, left, strict=True)))
         v0, w = V[0, :3], V[0, 3:]  # body centre of mass velocity and angular velocity, body axes
-        v_right = v0 + np.cross(w, self.joints[0])
-        v_left = v0 + np.cross(w, self.joints[1])
+        v_right = v0 + cross(w, self.joints[0])
+        v_left = v0 + cross(w, self.joints[1])
         # the left wing as the right wing of the mirrored motion: polar vectors S v, axial -S w
         v_root = np.stack([v_right, S_MIRROR @ v_left])
         omega = np.stack([w, -(S_MIRROR @ w)])
