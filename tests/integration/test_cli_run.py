@@ -18,7 +18,12 @@ def _invoke(*args):
 
 
 def test_run_preset_writes_everything(tmp_path):
-    res = _invoke("run", "fruitfly-earth", "--out", tmp_path / "out", "--cycles", 1)
+    """The preset's quasi-steady files and summary (the full model's, on reduced settings:
+    test_full_model.py::test_run_both_models_writes_full_results; at the preset's own settings
+    the full model costs about 80 s here, which the suite does not spend twice)."""
+    res = _invoke(
+        "run", "fruitfly-earth", "--model", "quasi-steady", "--out", tmp_path / "out", "--cycles", 1
+    )
     assert res.exit_code == 0, res.output
     assert "quasi_steady" in res.output and "lift/weight" in res.output
     out = tmp_path / "out"
