@@ -229,15 +229,7 @@ class ClosedLoopFlight:
         )
         samples: list[tuple[float, FloatArray, dict[str, float]]] = []
         post, sample = self._hooks(schedule, motion, loads, system, samples, n, W, path, release)
-        if start is None:
-            Pi = f.start_impulse()
-            st0 = initial_state(f, Pi)
-        else:  # (tethered: from the orbit's start, which is start's own without tether_orbit)
-            st0 = fly_state(f, system, motion, 0.0, path[0] if W else start[0])
-            Pi = system.impulse(0.0, *st0)
-        start_plates = getattr(loads, "start", None)
-        if start_plates is not None:  # lockstep loads: plates at rest for a run of n steps
-            start_plates(n * h)
+        st0, Pi = self._initial(start, path[0] if W else None, system, motion, loads, n)
         st: State
         if ck is not None and ck.exists():
             i, (x, R, V), recorded, Pi, extra = load_checkpoint(ck, f, n, loads, ident)
@@ -268,6 +260,30 @@ class ClosedLoopFlight:
         result.control = ControlRecord.of(result.t, schedule, samples, self.kicks)
         result.info.update(self._info(), tethered_cycles=W)
         return result
+
+    def _initial(
+        self,
+        start: tuple[BodyState, ArrayLike] | None,
+        orbit_start: BodyState | None,
+        system: MultibodySystem,
+        motion: ControlledMotion,
+        loads: CoupledQuasiSteadyLoads | LockstepFullLoads,
+        n: int,
+    ) -> tuple[State, FloatArray]:
+        """The state at t = 0 (at ``orbit_start`` for a tether, else ``start``'s, else the
+        uncontrolled flight's trimmed start) and its impulse; lockstep plates started at rest
+        for a run of ``n`` steps."""
+        f = self.flight
+        if start is None:
+            Pi = f.start_impulse()
+            st0 = initial_state(f, Pi)
+        else:
+            st0 = fly_state(f, system, motion, 0.0, start[0] if orbit_start is None else orbit_start)
+            Pi = system.impulse(0.0, *st0)
+        start_plates = getattr(loads, "start", None)
+        if start_plates is not None:
+            start_plates(n * f.h)
+        return st0, Pi
 
     def _hooks(
         self,
