@@ -11,11 +11,10 @@ Gauss-Legendre rule recomputed at every stage instead of cached). Both give the 
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 from contextlib import contextmanager
 
 import numpy as np
+from bench_multibody import _time  # (run as a script: benchmarks/ is on the path)
 
 import wingbeat.multibody.bodystate as bodystate
 import wingbeat.multibody.flyloads as flyloads
@@ -45,16 +44,6 @@ def _baseline():
         quasisteady.gauss_stations = rule
 
 
-def _median(fn, repeat: int) -> float:
-    fn()
-    out = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return statistics.median(out)
-
-
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps-per-cycle", type=int, default=50)
@@ -63,9 +52,9 @@ def main() -> None:
     case = load_case("fruitfly-earth")
     smap = StroboscopicMap(case, steps_per_cycle=args.steps_per_cycle, added_inertia=True)
     trim = trim_hover(smap)
-    now = _median(lambda: smap(*trim.start()), args.repeat)
+    now = _time(lambda: smap(*trim.start()), args.repeat)
     with _baseline():
-        base = _median(lambda: smap(*trim.start()), args.repeat)
+        base = _time(lambda: smap(*trim.start()), args.repeat)
         b_base = smap(*trim.start())
     b_now = smap(*trim.start())
     same = np.array_equal(b_now.omega_rad_s, b_base.omega_rad_s) and np.array_equal(

@@ -8,7 +8,8 @@ weightings) and the pitch 40 deg / roll 100 deg / yaw 40 deg kicks, measured wit
 :func:`wingbeat.multibody.controlmetrics.recovery`. Another case (e.g. fruitfly-mars): its
 trim, modes and a 100-wingbeat LQR hover. Prints every figure the docs
 quote. ``python scripts/flight_control_demo.py [CASE] [STEPS_PER_CYCLE] [OUT_DIR]
-[--added-inertia] [--pi-velocity=auto|always|never]`` (the plant and the design with the fluid's
+[--added-inertia] [--pi-velocity=auto|always|never] [--kicks]`` (``--kicks``: another case
+flies the Earth fly's hover and kicks too, with the same latencies in ms; the plant and the design with the fluid's
 added inertia in the mass matrix, the default of ``wingbeat fly``; the velocity terms of the PI
 design, :func:`wingbeat.multibody.pidesign.design_pi`); a few minutes at 50 steps per cycle on
 one core.
@@ -74,7 +75,7 @@ def main() -> None:
                 f"  {m.kind:12s} mu={m.multiplier:.6f} |mu|={abs(m.multiplier):.6f} "
                 f"lambda={m.eigenvalue_per_s:.4f}/s period={m.period_s} double={m.doubling_time_s} half={m.half_time_s}"
             )
-    if name != "fruitfly-earth":  # another vehicle: its modes and a 100-wingbeat LQR hover
+    if name != "fruitfly-earth" and "--kicks" not in sys.argv:  # its modes and a 100-wingbeat LQR hover
         lin = linearise(StroboscopicMap(case, steps_per_cycle=spc, latency_s=T, added_inertia=ai), trim, 1e-4)
         res = ClosedLoopFlight(
             case, LQRController(design_lqr(lin, R), lin), latency_s=T, steps_per_cycle=spc, added_inertia=ai

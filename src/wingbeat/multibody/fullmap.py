@@ -34,6 +34,8 @@ from wingbeat.multibody.flylockstep import LockstepFullLoads
 from wingbeat.multibody.integrator import integrate
 from wingbeat.multibody.linearise import (
     LONGITUDINAL,
+    TRIM_INPUTS,
+    TRIM_STATE,
     HoverTrim,
     Linearisation,
     WingbeatMap,
@@ -49,10 +51,8 @@ if TYPE_CHECKING:
 
 __all__ = ["FullCoupledMap", "PlatesTrim", "broyden", "trim_on_plates", "trim_point", "trim_step"]
 
-#: The unknowns of a hover trim (:func:`~.linearise.trim_hover`): pitch, vx, vz, q of ``z``,
-#: then the stroke offset and amplitude inputs; the equations are the longitudinal rows.
-_UNKNOWN_Z = [4, 6, 8, 10]
-_UNKNOWN_U = [0, 3]
+_UNKNOWN_Z = TRIM_STATE  # (the unknowns and equations of trim_hover)
+_UNKNOWN_U = TRIM_INPUTS
 _ROWS = list(LONGITUDINAL)
 
 

@@ -57,6 +57,10 @@ __all__ = [
 STATE_NAMES = ("x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "p", "q", "r")
 LONGITUDINAL = (0, 2, 4, 6, 8, 10)
 LATERAL = (1, 3, 5, 7, 9, 11)
+#: The unknowns of a hover trim: pitch, vx, vz, q of ``z``, and the stroke offset and amplitude
+#: inputs (the equations: the :data:`LONGITUDINAL` rows of the map's return).
+TRIM_STATE = [4, 6, 8, 10]
+TRIM_INPUTS = [0, 3]
 
 
 def blend_phase(latency_s: float, period_s: float, blend_fraction: float) -> float:
@@ -199,7 +203,7 @@ def trim_hover(smap: StroboscopicMap, tol: float = 1e-9, iterations: int = 8) ->
     x0, R0, V0 = f.initial_state(f.trimmed_initial_impulse())
     guess = BodyState.of(0, 0.0, x0, R0, V0)
     sc = scales(smap)
-    idx = np.array([4, 6, 8, 10])  # unknowns: pitch, vx, vz, q (plus stroke offset, amplitude)
+    idx = np.array(TRIM_STATE)
     rows = np.array(LONGITUDINAL)
     z = to_vector(guess, _LEVEL)
     z[list(LATERAL)] = 0.0
@@ -210,12 +214,12 @@ def trim_hover(smap: StroboscopicMap, tol: float = 1e-9, iterations: int = 8) ->
     def residual(p: FloatArray) -> FloatArray:
         zz, uu = z.copy(), u.copy()
         zz[idx] = p[:4]
-        uu[[0, 3]] = p[4:]
+        uu[TRIM_INPUTS] = p[4:]
         z1 = to_vector(smap(from_vector(zz, _LEVEL), uu), _LEVEL)
         r: FloatArray = ((z1 - zz) / sc)[rows]
         return r
 
-    p = np.concatenate([z[idx], u[[0, 3]]])
+    p = np.concatenate([z[idx], u[TRIM_INPUTS]])
     r = residual(p)
     it = 0
     while np.abs(r).max() > tol and it < iterations:
@@ -228,7 +232,7 @@ def trim_hover(smap: StroboscopicMap, tol: float = 1e-9, iterations: int = 8) ->
         r = residual(p)
         it += 1
     z[idx] = p[:4]
-    u[[0, 3]] = p[4:]
+    u[TRIM_INPUTS] = p[4:]
     return HoverTrim(from_vector(z, _LEVEL), u, float(np.abs(r).max()), it)
 
 
