@@ -353,6 +353,9 @@ def test_interrupted_closed_loop_continues_with_the_same_bits(lin, tmp_path):
     other = ClosedLoopFlight(CASE, LQRController(K, L), latency_s=0.5 * T, steps_per_cycle=SPC)
     with pytest.raises(InputError, match="different flight"):  # another loop's checkpoint
         other.run(5, start=L.trim.start(), checkpoint=ck)
+    same = FreeFlight(CASE, aero="quasi-steady-coupled", steps_per_cycle=SPC, wing_interaction=False)
+    with pytest.raises(InputError, match="different flight"):  # an open loop's run refuses it too
+        same.run(5, checkpoint=ck)
     with pytest.raises(InputError, match=r"state\(\) and restore\(\)"):  # memory it cannot save
         ClosedLoopFlight(CASE, lambda s: np.zeros(4), steps_per_cycle=SPC).run(2, checkpoint=ck)
 

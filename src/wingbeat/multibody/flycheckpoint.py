@@ -33,8 +33,10 @@ def _identity(flight: FreeFlight, n_steps: int, extra: str) -> dict[str, str]:
         f"{flight.aero}|{flight.steps_per_cycle}|{flight.fixed_body}|{flight.gravity.tolist()}|"
         f"{flight.added_inertia}|{flight.wing_interaction}|{flight.coupled_stations}|{flight.R0.tobytes().hex()}"
     )
-    ident = {"case": case, "settings": settings, "steps": str(n_steps)}
-    return ident | ({"control": hashlib.sha256(extra.encode()).hexdigest()} if extra else {})
+    # always a control entry (an open loop's is that of ""): a closed loop's checkpoint is not
+    # an open-loop flight's, nor the reverse
+    control = hashlib.sha256(extra.encode()).hexdigest()
+    return {"case": case, "settings": settings, "steps": str(n_steps), "control": control}
 
 
 def save_checkpoint(
