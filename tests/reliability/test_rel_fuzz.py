@@ -15,10 +15,10 @@ import os
 import numpy as np
 import pytest
 import tomli_w
-from conftest import Cli
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from conftest import Cli
 from wingbeat import case as case_mod
 from wingbeat.cases import fruitfly_earth_dict
 from wingbeat.errors import InputError

@@ -5,8 +5,8 @@ import tomllib
 
 import numpy as np
 import pytest
-from conftest import earth, write_case
 
+from conftest import earth, write_case
 from wingbeat.bem import polygon_from_csv
 from wingbeat.errors import InputError
 from wingbeat.io.tables import read_header_csv

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pandas as pd
 import tomli_w
-from conftest import earth, write_case
 
+from conftest import earth, write_case
 from wingbeat.design.sweep import sweep
 
 POINTS = 16
