@@ -245,7 +245,7 @@ def _plates_trim(case, spc: int, W: int, out: Path, lin: Linearisation) -> Hover
 
     fmap = FullCoupledMap(case, lin.trim, spc, tethered=W)
     pt = trim_on_plates(fmap, lin, evaluations=3, report=report)
-    best = min(pt.history, key=lambda h: float(np.abs(h[1]).max()))
+    best = pt.best
     entry = {
         "unknowns": best[0].tolist(),
         "residual": pt.trim.residual,

@@ -190,6 +190,16 @@ class PlatesTrim:
     trim: HoverTrim
     history: list[tuple[FloatArray, FloatArray]]
 
+    @property
+    def best(self) -> tuple[FloatArray, FloatArray]:
+        """The history's entry of smallest largest residual (the point of :attr:`trim`)."""
+        return _smallest(self.history)
+
+
+def _smallest(history: list[tuple[FloatArray, FloatArray]]) -> tuple[FloatArray, FloatArray]:
+    """The entry whose residual's largest component is smallest."""
+    return min(history, key=lambda h: float(np.abs(h[1]).max()))
+
 
 def broyden(
     residual: Callable[[FloatArray], FloatArray],
@@ -260,7 +270,6 @@ def trim_on_plates(
     J = _jacobian(lin) * unknown[None, :] / sc[_ROWS, None]
     history = broyden(residual, J, lin.offset[_ROWS] / sc[_ROWS], int(evaluations), tol)
     history = [(ph * unknown, r) for ph, r in history]
-    best = min(range(len(history)), key=lambda i: float(np.abs(history[i][1]).max()))
-    body, u = trim_point(qs, history[best][0])
-    res = float(np.abs(history[best][1]).max())
-    return PlatesTrim(HoverTrim(body, u, res, len(history) - 1), history)
+    p, r = _smallest(history)
+    body, u = trim_point(qs, p)
+    return PlatesTrim(HoverTrim(body, u, float(np.abs(r).max()), len(history) - 1), history)
