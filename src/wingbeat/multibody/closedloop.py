@@ -260,6 +260,8 @@ class ClosedLoopFlight:
         result = f.result(out, cycles, _time.perf_counter() - wall, Pi, motion=motion)
         result.control = ControlRecord.of(result.t, schedule, samples, self.kicks)
         result.info.update(self._info(), tethered_cycles=W)
+        if isinstance(loads, LockstepFullLoads):  # (the flight's own loads did not run)
+            result.info["plate_resolution"] = loads.resolution()
         return result
 
     def _initial(

@@ -315,6 +315,7 @@ class FreeFlight:
             **({"wing_interaction": True} if self.wing_interaction else {}),
             **({"wing_interaction_left_out": self.pair_note} if self.pair_note else {}),
             "initial_impulse": [float(v) for v in impulse],
+            **({"plate_resolution": self.loads.resolution()} if hasattr(self.loads, "resolution") else {}),
         }
 
     def result(

@@ -87,17 +87,48 @@ class LockstepFullLoads:
         self.width = np.array([st.width_m for st in self.stations])
         self.radius = np.array([st.radius_m for st in self.stations])
         pivot = case.morphology.pivot_fraction
-        t: FloatArray = np.arange(self.grid.steps_per_cycle + 1, dtype=float) * self.h
-        one = [station_motion(self.kin.evaluate(t), t, st.radius_m) for st in self.stations]
-        self.m = [
-            substeps(mo, st.chord_m, pivot, fm.min_steps_per_chord) for mo, st in zip(one, self.stations)
-        ]
+        self.m = self._substeps(pivot, fm.min_steps_per_chord)
+        self.least = np.full(len(self.stations), np.inf)  # the fewest steps per chord met so far
         self.reach = [st.chord_m * max(pivot, 1.0 - pivot) for st in self.stations]
         self._cycle = [self._fine_motion(k, 0.0, self.kin.period_s) for k in range(len(self.stations))]
         self.t_end: float | None = None
         self.plates: SteppedPlates | None = None
 
     # set-up -----------------------------------------------------------------------------------
+    def _substeps(self, pivot: float, min_steps_per_chord: float) -> list[int]:
+        """Plate sub-steps per integrator step of each station: the full model's rule
+        (:func:`~wingbeat.stations.substeps`) on the wings' motion at the run's start inputs,
+        never fewer than on the case's own wingbeat. A trim's amplitude input speeds the
+        stroke (the Mars vehicle's quasi-steady trim, +0.44 rad on pi/2: 28 % faster), and the
+        rule on the case's wingbeat alone would then resolve a chord's travel in fewer steps
+        than the setting asks."""
+        t: FloatArray = np.arange(self.grid.steps_per_cycle + 1, dtype=float) * self.h
+        out = []
+        for st in self.stations:
+            angles = [self.kin.evaluate(t), self.angles(0, t), self.angles(1, t)]
+            out.append(
+                max(
+                    substeps(station_motion(a, t, st.radius_m), st.chord_m, pivot, min_steps_per_chord)
+                    for a in angles
+                )
+            )
+        return out
+
+    def resolution(self) -> dict[str, list[float]]:
+        """Each station's sub-steps per integrator step and the fewest plate steps per chord
+        of edge travel met so far (the body's motion and the control inputs included; the
+        full model asks for ``min_steps_per_chord``), for the run's record."""
+        return {"substeps": [int(v) for v in self.m], "least_steps_per_chord": [float(v) for v in self.least]}
+
+    def _track_resolution(self, pieces: list[PlanarMotion]) -> None:
+        """Lower :attr:`least` to the steps per chord of edge travel the pieces just stepped had."""
+        S = len(self.stations)
+        for j, p in enumerate(pieces):
+            k = j % S
+            speed = float(np.max(np.hypot(p.x_dot, p.y_dot) + np.abs(p.theta_dot) * self.reach[k]))
+            if speed > 0:
+                self.least[k] = min(self.least[k], self.stations[k].chord_m * self.m[k] / (speed * self.h))
+
     def _fine_motion(self, k: int, t0: float, t1: float) -> PlanarMotion:
         """Station ``k``'s prescribed motion sampled on its plate grid over ``[t0, t1]``."""
         n = max(1, round((t1 - t0) / self.h * self.m[k]))
@@ -124,6 +155,7 @@ class LockstepFullLoads:
         S = len(self.stations)
         self.t_end = t_end
         self.plates = self._new_plates()
+        self.least = np.full(S, np.inf)
         self.t_now = math.nan
         self.delta_prev: FloatArray | None = None
         self.offset = np.zeros((2, S, 3))  # body-made displacement of each section (x, y, theta)
@@ -179,6 +211,7 @@ class LockstepFullLoads:
                     p, t, delta[side, k], slope[side, k], self.offset[side, k]
                 )
                 pieces.append(piece if first else _drop_first(piece))
+        self._track_resolution(pieces)
         ahead = [self._ahead(j // S, j % S, t + self.h, self.offset[j // S, j % S]) for j in range(2 * S)]
         loads = self.plates.advance(pieces, ahead)
         self._stage_loads(t, pieces, loads, first)
@@ -277,6 +310,7 @@ class LockstepFullLoads:
             last_speed=self._last_speed,
             history=np.array(self.history),
             times=np.array([self.t_now, self.t_step, self.margin]),
+            least_steps_per_chord=self.least,
             stage_Q=np.array([self.stage[c][0] for c in range(3)]),
             stage_P=np.array([self.stage[c][1] for c in range(3)]),
         )
@@ -292,6 +326,7 @@ class LockstepFullLoads:
         self._last_speed = d["last_speed"].copy()
         self.history = list(d["history"])
         self.t_now, self.t_step, self.margin = (float(v) for v in d["times"])
+        self.least = d["least_steps_per_chord"].copy()
         self.stage = {c: (d["stage_Q"][c].copy(), d["stage_P"][c].copy()) for c in range(3)}
 
     # the LoadModel interface ----------------------------------------------------------------
