@@ -59,3 +59,21 @@ def test_zero_inputs_keep_the_case_sub_steps():
     loop = ClosedLoopFlight(case, None, steps_per_cycle=N, aero="full-coupled")
     _, _, loads, _ = loop.build(np.zeros(4))
     assert loads.m == _nominal_substeps(case)
+
+
+def test_a_map_steps_its_plates_alike_whatever_the_inputs():
+    """A stroboscopic map on the plates keeps the sub-steps of its trim's inputs in every call:
+    a finite-difference derivative would otherwise see a sub-step count jump."""
+    from wingbeat.multibody.fullmap import FullCoupledMap
+    from wingbeat.multibody.linearise import HoverTrim
+
+    case = load_case("fruitfly-earth").with_updates(full_model=SMALL)
+    loop = ClosedLoopFlight(case, None, steps_per_cycle=N, aero="full-coupled")
+    f = loop.flight
+    x, R, V = initial_state(f, f.start_impulse())
+    trim = HoverTrim(BodyState.of(0, 0.0, x, R, V), np.array([0.0, 0.0, 0.0, 0.44]), 0.0, 0)
+    fmap = FullCoupledMap(case, trim, steps_per_cycle=N, tethered=1)
+    assert fmap.substeps == loop.build(trim.inputs)[2].m
+    free = loop.build(np.zeros(4))[2].m  # the sub-steps of the inputs of another call
+    assert free != fmap.substeps
+    assert fmap.loop.build(np.zeros(4), fmap.substeps)[2].m == fmap.substeps

@@ -123,9 +123,10 @@ class ClosedLoopFlight:
         self.period_s = self.flight.kin.period_s
 
     def build(
-        self, u0: ArrayLike
+        self, u0: ArrayLike, substeps: Sequence[int] | None = None
     ) -> tuple[InputSchedule, ControlledMotion, CoupledQuasiSteadyLoads | LockstepFullLoads, MultibodySystem]:
-        """A fresh schedule (starting at ``u0``), motion, loads and system."""
+        """A fresh schedule (starting at ``u0``), motion, loads and system; ``substeps``: the
+        full-coupled plates' sub-steps per station (default: set by ``u0``'s wing motion)."""
         f = self.flight
         schedule = InputSchedule(np.asarray(u0, dtype=float))
         motion = ControlledMotion(f.motion, schedule)
@@ -133,7 +134,7 @@ class ClosedLoopFlight:
         assert isinstance(hover, WingLoadTable)  # the coupled loads always carry the hover table
         loads: CoupledQuasiSteadyLoads | LockstepFullLoads
         if f.aero == "full-coupled":
-            loads = LockstepFullLoads(f.case, motion, f.config, hover)
+            loads = LockstepFullLoads(f.case, motion, f.config, hover, substeps)
         else:
             assert isinstance(f.loads, CoupledQuasiSteadyLoads)  # its components: load_model's rule
             loads = CoupledQuasiSteadyLoads(

@@ -33,6 +33,7 @@ back by more than ``merge_distance_chords`` into wake it left behind meets merge
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -71,11 +72,22 @@ class LockstepFullLoads:
     config : FlyConfig
     hover : WingLoadTable
         Quasi-steady hover loads without their added-mass term, for the initial-impulse estimate.
+    substeps : sequence of int, optional
+        Plate sub-steps per integrator step of each station (default: the full model's rule on
+        the wings' motion at the run's start inputs, :meth:`_substeps`): given, for runs that
+        must step alike whatever their inputs (the calls of a stroboscopic map).
     """
 
     quasi_hover = False
 
-    def __init__(self, case: Case, motion: Motion, config: FlyConfig, hover: WingLoadTable):
+    def __init__(
+        self,
+        case: Case,
+        motion: Motion,
+        config: FlyConfig,
+        hover: WingLoadTable,
+        substeps: Sequence[int] | None = None,
+    ):
         fm = case.full_model
         self.case, self.motion = case, motion
         self.hover: WingLoadTable | None = hover
@@ -87,7 +99,11 @@ class LockstepFullLoads:
         self.width = np.array([st.width_m for st in self.stations])
         self.radius = np.array([st.radius_m for st in self.stations])
         pivot = case.morphology.pivot_fraction
-        self.m = self._substeps(pivot, fm.min_steps_per_chord)
+        self.m = (
+            self._substeps(pivot, fm.min_steps_per_chord) if substeps is None else [int(v) for v in substeps]
+        )
+        if len(self.m) != len(self.stations) or min(self.m) < 1:
+            raise ValueError(f"LockstepFullLoads: one sub-step count >= 1 per station, got {self.m}")
         self.least = np.full(len(self.stations), np.inf)  # the fewest steps per chord met so far
         self.reach = [st.chord_m * max(pivot, 1.0 - pivot) for st in self.stations]
         self._cycle = [self._fine_motion(k, 0.0, self.kin.period_s) for k in range(len(self.stations))]

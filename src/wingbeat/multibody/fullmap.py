@@ -82,6 +82,10 @@ class FullCoupledMap(WingbeatMap):
         The quasi-steady trim whose orbit holds the body in the tether (default ``trim``), the
         wings flapping with ``trim``'s inputs: for a ``trim`` on the plates
         (:func:`~.linearise.trim_step`), whose wingbeat is no quasi-steady orbit.
+    substeps : sequence of int, optional
+        The plates' sub-steps per station, the same in every call (default: those of ``trim``'s
+        inputs), so that a change of the inputs never changes how the plates step: a
+        derivative by finite differences would see the jump of a sub-step count.
     """
 
     def __init__(
@@ -93,6 +97,7 @@ class FullCoupledMap(WingbeatMap):
         latency_s: float | Sequence[float] = 0.0,
         tethered: int = 3,
         orbit: HoverTrim | None = None,
+        substeps: Sequence[int] | None = None,
     ):
         if int(tethered) != tethered or tethered < 1:
             raise InputError("tethered", f"must be an integer >= 1 wingbeats, got {tethered}")
@@ -101,6 +106,9 @@ class FullCoupledMap(WingbeatMap):
         self.orbit_trim = trim if orbit is None else orbit
         self.tethered = int(tethered)
         self.wake: dict[str, np.ndarray] | None = None
+        loads = self.loop.build(trim.inputs, substeps)[2]
+        assert isinstance(loads, LockstepFullLoads)
+        self.substeps = list(loads.m)
 
     def build_wake(self) -> dict[str, np.ndarray]:
         """The plates' state at the release (built on the first call, then kept)."""
@@ -108,7 +116,7 @@ class FullCoupledMap(WingbeatMap):
             f = self.loop.flight
             N = f.steps_per_cycle
             path = self.loop.orbit(self.orbit_trim.start())
-            _, motion, loads, system = self.loop.build(self.trim.inputs)
+            _, motion, loads, system = self.loop.build(self.trim.inputs, self.substeps)
             assert isinstance(loads, LockstepFullLoads)
             loads.start(None)
 
@@ -127,7 +135,7 @@ class FullCoupledMap(WingbeatMap):
         N = f.steps_per_cycle
         i0 = self.tethered * N
         t0 = i0 * f.h
-        schedule, motion, loads, system = self.loop.build(u_from)
+        schedule, motion, loads, system = self.loop.build(u_from, self.substeps)
         assert isinstance(loads, LockstepFullLoads)
         self.blend(schedule, t0, u_from, u_to)
         loads.start(None)
@@ -237,7 +245,7 @@ def trim_on_plates(
     :func:`~.linearise.trim_hover`, from the quasi-steady trim ``lin.trim`` with the Jacobian
     and residual of ``lin`` (``linearise(fmap, trim, ...)``, its ``offset``); the first step is
     :func:`trim_step`'s. Each evaluation builds the wake anew with the point's inputs (the body
-    held on the quasi-steady orbit of ``lin.trim``) and flies one released wingbeat from the
+    held on the quasi-steady orbit of ``lin.trim``, the plates stepping as ``fmap``'s) and flies one released wingbeat from the
     point's body state: ``fmap.tethered + 1`` wingbeats on the plates. A sustained input change
     also changes the wake, which the linearisation (the wake built with the trim's inputs)
     does not see, hence the updates. ``report(unknowns, residual)`` after each evaluation.
@@ -260,6 +268,7 @@ def trim_on_plates(
             fmap.latency_s,
             fmap.tethered,
             orbit=qs,
+            substeps=fmap.substeps,
         )
         b1 = m(body, u)
         r: FloatArray = ((to_vector(b1, body) - to_vector(body, body)) / sc)[_ROWS]
