@@ -16,6 +16,13 @@ generalised the command)::
     opt = HoverOptimizer(fruitfly_mars_smooth(), 50.9, HoverBounds(harmonics=3)).run()
     to_csv(opt.kinematics, "fruitfly-mars-wingbeat.csv", samples=100)
 
+Its full model merges wake vortices anywhere (``merge_distance_chords = 0``): at the vehicle's
+Reynolds number of about 10 the blobs' viscous cores grow to chords within a wingbeat, and the
+merge rule's core-aware error estimate alone keeps the loads those of the unmanaged wake
+(whole wing, 2 wingbeats from rest: cycle means within 0.021 %, lift within 0.039 % rms, at 1/175
+of the unmanaged wake's cost; docs/vortex.md, "Wake management"). On Earth it does not
+(fruitfly-earth keeps the default 0.5 chords).
+
 ``fruitfly-mars-smooth``: the same vehicle with the Earth smooth laws, which fall short of
 hover (about three quarters of the weight, docs/model.md section 9); kept as the optimiser's start.
 
@@ -126,6 +133,7 @@ def fruitfly_mars_dict() -> dict:
         "frequency_hz": 50.9,
         "file": "package:fruitfly-mars-wingbeat.csv",
     }
+    data["full_model"] = {"merge_distance_chords": 0.0}  # (module docstring)
     return data
 
 
