@@ -1,7 +1,7 @@
 """A controller designed on the full model's plates, and its flights (issue 16, docs/flight_control.md).
 
     python scripts/full_model_control.py [CASE] [STEPS_PER_CYCLE] [OUT_DIR] [--only RUN] [--tethered W]
-        [--lateral-from-qs]
+        [--lateral-from-qs] [--trim-newton K]
 
 Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, not rerun):
 
@@ -21,7 +21,8 @@ Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, n
    from the quasi-steady map, the longitudinal one from the plates.
 3. ``hover100``: the issue's 100-wingbeat hover, from a trim on the plates (Broyden from the
    plates' linearisation, :func:`wingbeat.multibody.fullmap.trim_on_plates`, 3 evaluations;
-   ``plates_trim.json``; the tether holds the quasi-steady orbit, the wings flap with the
+   ``plates_trim.json``; ``--trim-newton K``: K Newton steps with finite-difference Jacobians
+   instead, for a plates' trim far from the quasi-steady one; the tether holds the quasi-steady orbit, the wings flap with the
    plates' trim inputs, the body is released in the plates' trim state), the LQR's reference
    that trim. Its first released wingbeat is
    open loop (one wingbeat of latency), so its change is the trim's residual on the plates.
@@ -244,7 +245,10 @@ def _plates_trim(case, spc: int, W: int, out: Path, lin: Linearisation) -> Hover
         )
 
     fmap = FullCoupledMap(case, lin.trim, spc, tethered=W)
-    pt = trim_on_plates(fmap, lin, evaluations=3, report=report)
+    if NEWTON_STEPS:
+        pt = trim_on_plates(fmap, lin, tol=1e-6, report=report, newton_steps=NEWTON_STEPS)
+    else:
+        pt = trim_on_plates(fmap, lin, evaluations=3, report=report)
     best = pt.best
     entry = {
         "unknowns": best[0].tolist(),
@@ -274,8 +278,13 @@ def _starts(res, trim, T: float, R: float) -> list[list[float]]:
     return rows
 
 
+#: ``--trim-newton K``: the plates' trim by K Newton steps (:func:`~wingbeat.multibody.fullmap.newton`), not Broyden's 3 evaluations
+NEWTON_STEPS = 0
+
+
 def main() -> None:
-    args, opts = [], {"--only": None, "--tethered": "3"}
+    global NEWTON_STEPS
+    args, opts = [], {"--only": None, "--tethered": "3", "--trim-newton": "0"}
     hybrid = "--lateral-from-qs" in sys.argv
     it = iter(a for a in sys.argv[1:] if a != "--lateral-from-qs")
     for a in it:
@@ -284,6 +293,7 @@ def main() -> None:
         else:
             args.append(a)
     W = int(opts["--tethered"] or 3)
+    NEWTON_STEPS = int(opts["--trim-newton"] or 0)
     case = load_case(args[0] if args else "fruitfly-earth")
     spc = int(args[1]) if len(args) > 1 else 50
     out = Path(args[2]) if len(args) > 2 else Path("full_model_control")

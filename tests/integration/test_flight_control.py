@@ -389,6 +389,45 @@ def test_trim_step_and_broyden_from_a_wrong_point_land_on_the_trim(lin):
     assert np.abs(u_end - L.trim.inputs).max() < 1e-8, np.abs(u_end - L.trim.inputs).max()
 
 
+def test_newton_with_a_wrong_jacobian_lands_on_the_trim(lin):
+    """fullmap.newton from a point 0.6 deg of inputs off the trim, its first Jacobian's input
+    columns twice too large (the plates' wake memory makes such an error, docs/flight_control.md):
+    the later steps' finite-difference Jacobians still take it to the iterated trim, below
+    1e-7 rad, within 4 steps."""
+    from wingbeat.multibody.fullmap import newton, trim_jacobian, trim_point
+    from wingbeat.multibody.linearise import HoverTrim, scales
+
+    smap, L = lin
+    wrong = HoverTrim(L.trim.body, L.trim.inputs + np.array([0.01, 0.0, 0.0, 0.01]), float("nan"), 0)
+    lw = linearise(smap, wrong, 1e-4, central=False)
+    sc, rows = scales(smap), list(LONGITUDINAL)
+
+    def residual(p):
+        b, uu = trim_point(wrong, p)
+        return ((to_vector(smap(b, uu), b) - to_vector(b, b)) / sc)[rows]
+
+    J = trim_jacobian(lw) / sc[rows, None]
+    J[:, 4:] *= 2.0
+    hist = newton(residual, J, lw.offset[rows] / sc[rows], 4, 1e-11, fd_step=1e-5)
+    _, u_end = trim_point(wrong, min(hist, key=lambda h: np.abs(h[1]).max())[0])
+    assert np.abs(u_end - L.trim.inputs).max() < 1e-7, np.abs(u_end - L.trim.inputs).max()
+
+
+def test_newton_halves_a_step_that_does_not_reduce_the_residual():
+    """r(p) = atan(p - 5) from 0 with the true slope 1/26: the full step (35.7) overshoots to a
+    larger residual, so does its half; the quarter step reduces it, and Newton goes on to the
+    root."""
+    from wingbeat.multibody.fullmap import newton
+
+    def residual(p):
+        return np.arctan(p - 5.0)
+
+    hist = newton(residual, np.array([[1 / 26]]), residual(np.zeros(1)), 8, 1e-12, fd_step=1e-7)
+    tries = [float(h[0][0]) for h in hist[1:4]]
+    assert tries == pytest.approx([35.7, 17.85, 8.93], abs=0.02)  # the step, its half, its quarter
+    assert abs(float(hist[-1][0][0]) - 5.0) < 1e-9
+
+
 def test_tether_orbit_releases_the_body_in_the_start_state(lin):
     """``tether_orbit``: held on that trim's orbit, released in ``start``'s state (here 3 deg
     pitched from it, with other inputs)."""

@@ -53,6 +53,7 @@ __all__ = [
     "FullCoupledMap",
     "PlatesTrim",
     "broyden",
+    "newton",
     "trim_jacobian",
     "trim_on_plates",
     "trim_point",
@@ -234,12 +235,54 @@ def broyden(
     return history
 
 
+def newton(
+    residual: Callable[[FloatArray], FloatArray],
+    J: FloatArray,
+    r0: FloatArray,
+    iterations: int,
+    tol: float,
+    fd_step: float = 1e-3,
+    halvings: int = 3,
+) -> list[tuple[FloatArray, FloatArray]]:
+    """Newton's method from the unknowns 0 with residual ``r0``: the first step from ``J``,
+    each later one from the Jacobian by forward differences of ``residual`` at the point
+    (step ``fd_step``, one call per unknown), halved up to ``halvings`` times while the
+    residual's largest component does not fall. For a map whose Jacobian the starting
+    linearisation does not give (on the plates the wake remembers the inputs, so a held input
+    change moves the trim more than the linearisation's does); at most ``iterations`` steps,
+    stopping below ``tol``. Every point and its residual, the start first (the differencing
+    points too)."""
+    p, r = np.zeros(len(r0)), np.asarray(r0, dtype=float)
+    J = np.array(J, dtype=float)
+    history = [(p, r)]
+    for it in range(iterations):
+        if np.abs(r).max() <= tol:
+            break
+        if it > 0:
+            for j in range(len(p)):
+                e = np.zeros(len(p))
+                e[j] = fd_step
+                rj = residual(p + e)
+                history.append((p + e, rj))
+                J[:, j] = (rj - r) / fd_step
+        s = np.linalg.solve(J, -r)
+        for _ in range(halvings + 1):
+            q, rq = p + s, residual(p + s)
+            history.append((q, rq))
+            if np.abs(rq).max() < np.abs(r).max():
+                break
+            s = 0.5 * s
+        p, r = q, rq
+    return history
+
+
 def trim_on_plates(
     fmap: FullCoupledMap,
     lin: Linearisation,
     evaluations: int = 3,
     tol: float = 1e-3,
     report: Callable[[FloatArray, FloatArray], object] | None = None,
+    newton_steps: int = 0,
 ) -> PlatesTrim:
     """The periodic hover of the plates' map: Broyden's method on the unknowns of
     :func:`~.linearise.trim_hover`, from the quasi-steady trim ``lin.trim`` with the Jacobian
@@ -249,11 +292,18 @@ def trim_on_plates(
     point's body state: ``fmap.tethered + 1`` wingbeats on the plates. A sustained input change
     also changes the wake, which the linearisation (the wake built with the trim's inputs)
     does not see, hence the updates. ``report(unknowns, residual)`` after each evaluation.
+
+    ``newton_steps`` > 0: :func:`newton` instead, that many steps, each after the first with
+    the Jacobian by forward differences of this residual (7 evaluations or more a step;
+    ``evaluations`` is then not used). Broyden's secant updates diverged on the Mars vehicle,
+    whose plates' trim lies far from the quasi-steady one (docs/flight_control.md).
     """
     if lin.offset is None:
         raise InputError("lin.offset", "a trim on the plates needs the map's residual at the trim")
     if int(evaluations) != evaluations or evaluations < 1:
         raise InputError("evaluations", f"must be an integer >= 1, got {evaluations}")
+    if int(newton_steps) != newton_steps or newton_steps < 0:
+        raise InputError("newton_steps", f"must be an integer >= 0, got {newton_steps}")
     qs = lin.trim
     sc = scales(fmap)
     unknown = np.concatenate([sc[_UNKNOWN_Z], [1.0, 1.0]])
@@ -277,7 +327,11 @@ def trim_on_plates(
         return r
 
     J = trim_jacobian(lin) * unknown[None, :] / sc[_ROWS, None]
-    history = broyden(residual, J, lin.offset[_ROWS] / sc[_ROWS], int(evaluations), tol)
+    r0 = lin.offset[_ROWS] / sc[_ROWS]
+    if newton_steps:
+        history = newton(residual, J, r0, int(newton_steps), tol)
+    else:
+        history = broyden(residual, J, r0, int(evaluations), tol)
     history = [(ph * unknown, r) for ph, r in history]
     p, r = _smallest(history)
     body, u = trim_point(qs, p)
