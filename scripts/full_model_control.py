@@ -27,6 +27,8 @@ Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, n
    that trim. Its first released wingbeat is
    open loop (one wingbeat of latency), so its change is the trim's residual on the plates.
    Checkpointed every wingbeat (``hover100-checkpoint.npz``): run the script again to go on.
+4. ``hover100_qs``: the same 100 wingbeats from the quasi-steady trim, its integral action left
+   to find the plates' hover (for a plant whose plates' trim the iterations do not reach).
 """
 
 from __future__ import annotations
@@ -68,6 +70,7 @@ RUNS = {
     "pitch40": (10e-3, 0.3, "pitch:40deg@cycle{k}", LQRWeighting.ATTITUDE, 12, False),
     "roll100": (5e-3, 0.15, "roll:100deg@cycle{k}", LQRWeighting.ATTITUDE, 12, False),
     "hover100": (None, 0.5, None, LQRWeighting.HOVER, 100, True),
+    "hover100_qs": (None, 0.5, None, LQRWeighting.HOVER, 100, False),
 }
 
 
