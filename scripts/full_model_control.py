@@ -1,7 +1,7 @@
 """A controller designed on the full model's plates, and its flights (issue 16, docs/flight_control.md).
 
     python scripts/full_model_control.py [CASE] [STEPS_PER_CYCLE] [OUT_DIR] [--only RUN] [--tethered W]
-        [--lateral-from-qs] [--trim-newton K]
+        [--lateral-from-qs] [--trim-newton K [--follow-orbit]]
 
 Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, not rerun):
 
@@ -249,7 +249,9 @@ def _plates_trim(case, spc: int, W: int, out: Path, lin: Linearisation) -> Hover
 
     fmap = FullCoupledMap(case, lin.trim, spc, tethered=W)
     if NEWTON_STEPS:
-        pt = trim_on_plates(fmap, lin, tol=1e-6, report=report, newton_steps=NEWTON_STEPS)
+        pt = trim_on_plates(
+            fmap, lin, tol=1e-6, report=report, newton_steps=NEWTON_STEPS, follow_orbit=FOLLOW_ORBIT
+        )
     else:
         pt = trim_on_plates(fmap, lin, evaluations=3, report=report)
     best = pt.best
@@ -283,13 +285,16 @@ def _starts(res, trim, T: float, R: float) -> list[list[float]]:
 
 #: ``--trim-newton K``: the plates' trim by K Newton steps (:func:`~wingbeat.multibody.fullmap.newton`), not Broyden's 3 evaluations
 NEWTON_STEPS = 0
+#: ``--follow-orbit`` (with ``--trim-newton``): each Newton step's tether on the plates' own wingbeat
+FOLLOW_ORBIT = False
 
 
 def main() -> None:
-    global NEWTON_STEPS
+    global NEWTON_STEPS, FOLLOW_ORBIT
     args, opts = [], {"--only": None, "--tethered": "3", "--trim-newton": "0"}
     hybrid = "--lateral-from-qs" in sys.argv
-    it = iter(a for a in sys.argv[1:] if a != "--lateral-from-qs")
+    FOLLOW_ORBIT = "--follow-orbit" in sys.argv
+    it = iter(a for a in sys.argv[1:] if a not in ("--lateral-from-qs", "--follow-orbit"))
     for a in it:
         if a in opts:
             opts[a] = next(it)

@@ -445,3 +445,26 @@ def test_tether_orbit_releases_the_body_in_the_start_state(lin):
 
     assert np.abs(SO3.from_quaternion(q).matrix - pitched.attitude).max() < 1e-12
     assert np.abs(r.control.inputs[0] - u).max() == 0  # the wings flap with start's inputs
+
+
+def test_newton_takes_the_residual_anew_at_each_accepted_point():
+    """``on_step``: a residual that the step itself changes (a tether's path) is taken again at
+    each accepted point; here the same function, so the root is the same and each accepted point
+    appears twice in the history."""
+    from wingbeat.multibody.fullmap import newton
+
+    def residual(p):
+        return np.arctan(p - 5.0)
+
+    seen = []
+
+    def again(p):
+        seen.append(float(p[0]))
+        return residual(p)
+
+    hist = newton(
+        residual, np.array([[1 / 26]]), residual(np.zeros(1)), 8, 1e-12, fd_step=1e-7, on_step=again
+    )
+    assert abs(seen[-1] - 5.0) < 1e-9
+    assert all(any(float(h[0][0]) == v for h in hist) for v in seen)
+    assert len([h for h in hist if float(h[0][0]) == seen[0]]) == 2

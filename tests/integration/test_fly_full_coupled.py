@@ -180,6 +180,14 @@ def test_full_coupled_map_is_the_wingbeat_after_a_tethered_start():
     fmap = FullCoupledMap(case, trim, steps_per_cycle=32, tethered=1)
     b = fmap(trim.body, trim.inputs)
     assert fmap(trim.body, trim.inputs).omega_rad_s.tolist() == b.omega_rad_s.tolist()  # restored whole
+    # the released wingbeat's path starts in the given state; a tether given the QS orbit as
+    # its path is the default tether, bit for bit
+    assert len(fmap.released) == 32
+    assert np.allclose(fmap.released[0].omega_rad_s, trim.body.omega_rad_s, rtol=1e-12, atol=1e-30)
+    same = FullCoupledMap(case, trim, steps_per_cycle=32, tethered=1, path=fmap.loop.orbit(trim.start()))
+    assert same(trim.body, trim.inputs).omega_rad_s.tolist() == b.omega_rad_s.tolist()
+    with pytest.raises(InputError, match="path"):
+        FullCoupledMap(case, trim, steps_per_cycle=32, tethered=1, path=fmap.released[:5])
     r = ClosedLoopFlight(case, steps_per_cycle=32, aero="full-coupled").run(
         2, start=trim.start(), tethered_cycles=1
     )

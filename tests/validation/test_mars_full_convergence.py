@@ -18,7 +18,12 @@ MARS = wb.load_case("fruitfly-mars")
 def _means(steps_per_cycle: int = 100, per_chord: float = 40.0, elements: int = 10) -> np.ndarray:
     case = MARS.with_updates(
         numerics={"steps_per_cycle": steps_per_cycle},
-        full_model={"min_steps_per_chord": per_chord, "vortex_elements": elements, "cycles": 4, "average_cycles": 2},
+        full_model={
+            "min_steps_per_chord": per_chord,
+            "vortex_elements": elements,
+            "cycles": 4,
+            "average_cycles": 2,
+        },
     )
     s = FullModel(case).run().summary.models.full
     return np.array([s.mean_lift_N, s.mean_drag_N, s.mean_power_W])

@@ -87,6 +87,14 @@ class FullCoupledMap(WingbeatMap):
         The plates' sub-steps per station, the same in every call (default: those of ``trim``'s
         inputs), so that a change of the inputs never changes how the plates step: a
         derivative by finite differences would see the jump of a sub-step count.
+    path : sequence of BodyState, optional
+        The tether's path instead of ``orbit``'s quasi-steady one: the main body at every step
+        of one wingbeat, e.g. :attr:`released` of an earlier call (the plates' own wingbeat).
+
+    Attributes
+    ----------
+    released : list of BodyState
+        The main body at every step of the last call's released wingbeat (times from its start).
     """
 
     def __init__(
@@ -99,6 +107,7 @@ class FullCoupledMap(WingbeatMap):
         tethered: int = 3,
         orbit: HoverTrim | None = None,
         substeps: Sequence[int] | None = None,
+        path: Sequence[BodyState] | None = None,
     ):
         if int(tethered) != tethered or tethered < 1:
             raise InputError("tethered", f"must be an integer >= 1 wingbeats, got {tethered}")
@@ -110,13 +119,20 @@ class FullCoupledMap(WingbeatMap):
         loads = self.loop.build(trim.inputs, substeps)[2]
         assert isinstance(loads, LockstepFullLoads)
         self.substeps = list(loads.m)
+        N = self.loop.flight.steps_per_cycle
+        if path is not None and len(path) != N:
+            raise InputError(
+                "path", f"needs the body at each of the {N} steps of one wingbeat, got {len(path)}"
+            )
+        self.path = None if path is None else list(path)
+        self.released: list[BodyState] = []
 
     def build_wake(self) -> dict[str, np.ndarray]:
         """The plates' state at the release (built on the first call, then kept)."""
         if self.wake is None:
             f = self.loop.flight
             N = f.steps_per_cycle
-            path = self.loop.orbit(self.orbit_trim.start())
+            path = self.path if self.path is not None else self.loop.orbit(self.orbit_trim.start())
             _, motion, loads, system = self.loop.build(self.trim.inputs, self.substeps)
             assert isinstance(loads, LockstepFullLoads)
             loads.start(None)
@@ -143,9 +159,13 @@ class FullCoupledMap(WingbeatMap):
         loads.restore(wake)
         loads.state_jumped()  # every call alike: no extrapolation across the release
         st = fly_state(f, system, motion, t0, replace(body, t_s=t0))
-        _, record = f.recorder(system, loads, i0 + N)
+        out, record = f.recorder(system, loads, i0 + N)
         t, x, R, V = system.simulate(0.0, *st, f.h, N, record=record, first_step=i0)
         self.calls += 1
+        self.released = [
+            BodyState.of(0, k * f.h, *(np.asarray(out[q][k], dtype=float) for q in ("x", "R", "V")))
+            for k in range(N)
+        ]
         return BodyState.of(1, t, x, R, V)
 
 
@@ -243,6 +263,7 @@ def newton(
     tol: float,
     fd_step: float = 1e-3,
     halvings: int = 3,
+    on_step: Callable[[FloatArray], FloatArray] | None = None,
 ) -> list[tuple[FloatArray, FloatArray]]:
     """Newton's method from the unknowns 0 with residual ``r0``: the first step from ``J``,
     each later one from the Jacobian by forward differences of ``residual`` at the point
@@ -251,7 +272,8 @@ def newton(
     linearisation does not give (on the plates the wake remembers the inputs, so a held input
     change moves the trim more than the linearisation's does); at most ``iterations`` steps,
     stopping below ``tol``. Every point and its residual, the start first (the differencing
-    points too)."""
+    points too). ``on_step(p)``, if given, is called at each accepted point and returns its
+    residual anew (a residual that the step changes itself, such as a tether's path)."""
     p, r = np.zeros(len(r0)), np.asarray(r0, dtype=float)
     J = np.array(J, dtype=float)
     history = [(p, r)]
@@ -273,6 +295,9 @@ def newton(
                 break
             s = 0.5 * s
         p, r = q, rq
+        if on_step is not None:
+            r = np.asarray(on_step(p), dtype=float)
+            history.append((p, r))
     return history
 
 
@@ -283,6 +308,7 @@ def trim_on_plates(
     tol: float = 1e-3,
     report: Callable[[FloatArray, FloatArray], object] | None = None,
     newton_steps: int = 0,
+    follow_orbit: bool = False,
 ) -> PlatesTrim:
     """The periodic hover of the plates' map: Broyden's method on the unknowns of
     :func:`~.linearise.trim_hover`, from the quasi-steady trim ``lin.trim`` with the Jacobian
@@ -297,6 +323,10 @@ def trim_on_plates(
     the Jacobian by forward differences of this residual (7 evaluations or more a step;
     ``evaluations`` is then not used). Broyden's secant updates diverged on the Mars vehicle,
     whose plates' trim lies far from the quasi-steady one (docs/flight_control.md).
+    ``follow_orbit`` (with ``newton_steps``): after each Newton step the tether holds the body
+    on the plates' own wingbeat from the accepted point (:attr:`FullCoupledMap.released`)
+    instead of the quasi-steady orbit, and the residual there is taken again (one more
+    evaluation a step): at a trim the wake is then built on the orbit it is the trim of.
     """
     if lin.offset is None:
         raise InputError("lin.offset", "a trim on the plates needs the map's residual at the trim")
@@ -307,6 +337,9 @@ def trim_on_plates(
     qs = lin.trim
     sc = scales(fmap)
     unknown = np.concatenate([sc[_UNKNOWN_Z], [1.0, 1.0]])
+
+    tether: dict[str, list[BodyState] | None] = {"path": None}
+    released: dict[bytes, list[BodyState]] = {}
 
     def residual(ph: FloatArray) -> FloatArray:
         body, u = trim_point(qs, ph * unknown)
@@ -319,17 +352,23 @@ def trim_on_plates(
             fmap.tethered,
             orbit=qs,
             substeps=fmap.substeps,
+            path=tether["path"],
         )
         b1 = m(body, u)
+        released[np.asarray(ph, dtype=float).tobytes()] = m.released
         r: FloatArray = ((to_vector(b1, body) - to_vector(body, body)) / sc)[_ROWS]
         if report is not None:
             report(ph * unknown, r)
         return r
 
+    def follow(ph: FloatArray) -> FloatArray:
+        tether["path"] = released[np.asarray(ph, dtype=float).tobytes()]
+        return residual(ph)
+
     J = trim_jacobian(lin) * unknown[None, :] / sc[_ROWS, None]
     r0 = lin.offset[_ROWS] / sc[_ROWS]
     if newton_steps:
-        history = newton(residual, J, r0, int(newton_steps), tol)
+        history = newton(residual, J, r0, int(newton_steps), tol, on_step=follow if follow_orbit else None)
     else:
         history = broyden(residual, J, r0, int(evaluations), tol)
     history = [(ph * unknown, r) for ph, r in history]
