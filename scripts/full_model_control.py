@@ -157,8 +157,10 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
     K = design_lqr(lin, R, weighting=weighting, integral_wingbeats=5.0)
     radius = float(np.abs(closed_loop_eigenvalues(lin, K)).max())
     qs_trim = lin.trim
+    tether_path = None
     if on_plates:  # the reference and the start: the plates' own trim, K unchanged
-        lin = replace(lin, trim=_plates_trim(case, spc, W, out, lin))
+        plates_trim, tether_path = _plates_trim(case, spc, W, out, lin)
+        lin = replace(lin, trim=plates_trim)
     inner = LQRController(K, lin)
     trim = lin.trim
     wall = time.perf_counter()
@@ -198,6 +200,7 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
         start=trim.start(),
         tethered_cycles=W,
         tether_orbit=qs_trim.start(),
+        tether_path=tether_path,
         checkpoint=out / f"{label}-checkpoint.npz" if on_plates else None,
     )
     res.save(out / label)
@@ -229,15 +232,21 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
     print(label, json.dumps({k: v for k, v in entry.items() if k != "wingbeat_starts"}), flush=True)
 
 
-def _plates_trim(case, spc: int, W: int, out: Path, lin: Linearisation) -> HoverTrim:
+def _plates_trim(case, spc: int, W: int, out: Path, lin: Linearisation) -> tuple[HoverTrim, list | None]:
     """The hover trim on the plates (:func:`trim_on_plates`, 3 evaluations of W + 1 wingbeats
     each, from the linearisation's Jacobian and offset: its longitudinal block is the plates'
-    in the hybrid too); saved to ``plates_trim.json`` and read back."""
+    in the hybrid too) and the tether path its evaluation held the body on (None: the QS
+    orbit); saved to ``plates_trim.json`` (and ``plates_trim_path.npz``) and read back."""
     path = out / "plates_trim.json"
+    held = out / "plates_trim_path.npz"
     if path.exists():
         d = json.loads(path.read_text())
         body, u = trim_point(lin.trim, np.array(d["unknowns"]))
-        return HoverTrim(body, u, d["residual"], d["evaluations"])
+        tether = None
+        if held.exists():
+            a = np.load(held)
+            tether = [BodyState(0, *row) for row in zip(a["t"], a["x"], a["R"], a["v"], a["w"])]
+        return HoverTrim(body, u, d["residual"], d["evaluations"]), tether
     wall = time.perf_counter()
 
     def report(p, r):
@@ -264,8 +273,18 @@ def _plates_trim(case, spc: int, W: int, out: Path, lin: Linearisation) -> Hover
         "residual_rows": ["x", "z", "pitch", "vx", "vz", "q"],
         "wall_s": time.perf_counter() - wall,
     }
+    if pt.tether_path is not None:
+        tp = pt.tether_path
+        np.savez(
+            held,
+            t=np.array([b.t_s for b in tp]),
+            x=np.array([b.position_m for b in tp]),
+            R=np.array([b.attitude for b in tp]),
+            v=np.array([b.velocity_m_s for b in tp]),
+            w=np.array([b.omega_rad_s for b in tp]),
+        )
     path.write_text(json.dumps(entry, indent=1))
-    return pt.trim
+    return pt.trim, pt.tether_path
 
 
 def _starts(res, trim, T: float, R: float) -> list[list[float]]:

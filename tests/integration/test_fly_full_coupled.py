@@ -193,6 +193,13 @@ def test_full_coupled_map_is_the_wingbeat_after_a_tethered_start():
     )
     w = b.omega_rad_s
     assert np.abs(r.body_omega[64] - w).max() < 1e-9 * np.abs(w).max()
+    # a tether given its path holds the body on it: the QS orbit as a path is the default tether
+    rp = ClosedLoopFlight(case, steps_per_cycle=32, aero="full-coupled").run(
+        2, start=trim.start(), tethered_cycles=1, tether_path=fmap.loop.orbit(trim.start())
+    )
+    # (released in start's state, not the orbit's closing one: the same up to rounding)
+    assert np.abs(rp.body_omega - r.body_omega).max() < 1e-9 * np.abs(w).max()
+    assert np.array_equal(rp.body_omega[:32], r.body_omega[:32])  # the tether itself, bit for bit
     assert np.abs(SO3.from_quaternion(r.body_quaternion[64]).matrix - b.attitude).max() < 1e-12
     # the plates' mean loads are not the quasi-steady ones the trim balanced: the released
     # body pitches by degrees in its first wingbeat (offset), where the QS trim returns to 1e-9

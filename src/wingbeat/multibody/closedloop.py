@@ -191,6 +191,7 @@ class ClosedLoopFlight:
         tethered_cycles: int = 0,
         checkpoint: str | Path | None = None,
         tether_orbit: tuple[BodyState, ArrayLike] | None = None,
+        tether_path: Sequence[BodyState] | None = None,
     ) -> FlightResult:
         """Fly ``cycles`` wingbeats; the :class:`FlightResult` carries a :class:`ControlRecord`.
 
@@ -207,6 +208,9 @@ class ClosedLoopFlight:
         (default ``start``); the wings then flap with ``start``'s inputs during the tether and
         the body is released in ``start``'s state, e.g. a trim on the full model's plates
         (:func:`~.linearise.trim_step`) whose own wingbeat is not a quasi-steady orbit.
+        ``tether_path``: the body's path over one wingbeat (one state per step) that holds it
+        instead of any orbit, released in ``start``'s state, e.g. the plates' own wingbeat
+        (:attr:`~.fullmap.FullCoupledMap.released`) that a trim on the plates was taken on.
 
         ``checkpoint``: save the run there after every wingbeat and continue from it if it
         exists (:mod:`.loopcheckpoint`: the same bits as a run never interrupted); the
@@ -214,8 +218,8 @@ class ClosedLoopFlight:
         """
         if int(cycles) != cycles or cycles < 1:
             raise InputError("cycles", f"must be an integer >= 1, got {cycles}")
-        W, path = self._tether(int(cycles), tethered_cycles, start, tether_orbit)
-        release = None if tether_orbit is None or start is None else start[0]
+        W, path = self._tether(int(cycles), tethered_cycles, start, tether_orbit, tether_path)
+        release = None if (tether_orbit is None and tether_path is None) or start is None else start[0]
         ck = None if checkpoint is None else Path(checkpoint)
         if ck is not None:
             check_checkpointable(self.controller)
@@ -227,7 +231,13 @@ class ClosedLoopFlight:
         N, h = f.steps_per_cycle, f.h
         n = int(cycles) * N
         ident = loop_identity(
-            self.controller, self.latency_s, self.blend_fraction, self.kicks, W, (start, tether_orbit)
+            self.controller,
+            self.latency_s,
+            self.blend_fraction,
+            self.kicks,
+            W,
+            (start, tether_orbit),
+            tether_path,
         )
         samples: list[tuple[float, FloatArray, dict[str, float]]] = []
         post, sample = self._hooks(schedule, motion, loads, system, samples, n, W, path, release)
@@ -346,8 +356,9 @@ class ClosedLoopFlight:
         tethered_cycles: int,
         start: tuple[BodyState, ArrayLike] | None,
         orbit: tuple[BodyState, ArrayLike] | None = None,
+        path: Sequence[BodyState] | None = None,
     ) -> tuple[int, list[BodyState]]:
-        """``(W, the orbit)`` of a tethered start (checked; ``(0, [])`` without one)."""
+        """``(W, the path)`` of a tethered start (checked; ``(0, [])`` without one)."""
         W = int(tethered_cycles)
         if W != tethered_cycles or not 0 <= W < cycles:
             raise InputError(
@@ -362,6 +373,13 @@ class ClosedLoopFlight:
             raise InputError(
                 "perturb", f"kick at wingbeat {early[0].cycle} falls in the tether (first {W} wingbeats)"
             )
+        if path is not None:
+            N = self.flight.steps_per_cycle
+            if len(path) != N:
+                raise InputError(
+                    "tether_path", f"needs the body at each of the {N} steps of one wingbeat, got {len(path)}"
+                )
+            return W, list(path)
         return W, self.orbit(start if orbit is None else orbit)
 
     def _info(self) -> dict[str, object]:

@@ -214,10 +214,15 @@ class PlatesTrim:
         Every point, the start (the quasi-steady trim, residual ``lin.offset``) first: the
         unknowns (6,) relative to the quasi-steady trim (pitch rad, vx and vz m/s, q rad/s,
         stroke offset and amplitude rad) and the residual's longitudinal rows (6,), scaled.
+    tether_path : list of BodyState or None
+        The path the tether held the body on in :attr:`trim`'s evaluation (``follow_orbit``),
+        None for the quasi-steady orbit: a flight from this trim repeats that evaluation with
+        ``ClosedLoopFlight.run(..., tether_path=...)``.
     """
 
     trim: HoverTrim
     history: list[tuple[FloatArray, FloatArray]]
+    tether_path: list[BodyState] | None = None
 
     @property
     def best(self) -> tuple[FloatArray, FloatArray]:
@@ -340,6 +345,7 @@ def trim_on_plates(
 
     tether: dict[str, list[BodyState] | None] = {"path": None}
     released: dict[bytes, list[BodyState]] = {}
+    held_on: dict[bytes, list[BodyState] | None] = {}  # (point, residual) -> the tether's path
 
     def residual(ph: FloatArray) -> FloatArray:
         body, u = trim_point(qs, ph * unknown)
@@ -357,6 +363,7 @@ def trim_on_plates(
         b1 = m(body, u)
         released[np.asarray(ph, dtype=float).tobytes()] = m.released
         r: FloatArray = ((to_vector(b1, body) - to_vector(body, body)) / sc)[_ROWS]
+        held_on[np.asarray(ph, dtype=float).tobytes() + r.tobytes()] = tether["path"]
         if report is not None:
             report(ph * unknown, r)
         return r
@@ -371,7 +378,8 @@ def trim_on_plates(
         history = newton(residual, J, r0, int(newton_steps), tol, on_step=follow if follow_orbit else None)
     else:
         history = broyden(residual, J, r0, int(evaluations), tol)
-    history = [(ph * unknown, r) for ph, r in history]
-    p, r = _smallest(history)
-    body, u = trim_point(qs, p)
-    return PlatesTrim(HoverTrim(body, u, float(np.abs(r).max()), len(history) - 1), history)
+    ph, r = _smallest(history)
+    path = held_on.get(np.asarray(ph, dtype=float).tobytes() + np.asarray(r, dtype=float).tobytes())
+    body, u = trim_point(qs, ph * unknown)
+    history = [(q * unknown, rq) for q, rq in history]
+    return PlatesTrim(HoverTrim(body, u, float(np.abs(r).max()), len(history) - 1), history, path)

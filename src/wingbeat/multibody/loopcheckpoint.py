@@ -61,9 +61,10 @@ def loop_identity(
     kicks: Sequence[Kick],
     tethered: int,
     starts: Sequence[tuple[BodyState, Any] | None],
+    path: Sequence[BodyState] | None = None,
 ) -> str:
     """The loop's settings, as a text that a continued run must match (``starts``: the run's
-    start and its tether's orbit)."""
+    start and its tether's orbit; ``path``: the tether's path, if one was given)."""
     gains = getattr(controller, "K", getattr(controller, "G", None))
     parts: list[str] = [
         type(controller).__name__,
@@ -80,6 +81,12 @@ def loop_identity(
         b, u = start
         for a in (b.position_m, b.attitude, b.velocity_m_s, b.omega_rad_s, np.asarray(u, dtype=float)):
             parts.append(np.asarray(a, dtype=float).tobytes().hex())
+    if path is not None:
+        h = hashlib.sha256()
+        for b in path:
+            for a in (b.position_m, b.attitude, b.velocity_m_s, b.omega_rad_s):
+                h.update(np.asarray(a, dtype=float).tobytes())
+        parts.append(h.hexdigest())
     return "|".join(parts)
 
 
