@@ -17,7 +17,6 @@ flight's, bit for bit (tested).
 
 from __future__ import annotations
 
-import math
 import time as _time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
@@ -40,7 +39,13 @@ from wingbeat.multibody.flyresult import ControlRecord, FlightResult
 from wingbeat.multibody.flytrim import initial_state
 from wingbeat.multibody.integrator import integrate, records_after
 from wingbeat.multibody.kicks import AXES, Kick, apply_kick, parse_kick
-from wingbeat.multibody.loopcheckpoint import check_checkpointable, loop_identity, loop_state, restore_loop
+from wingbeat.multibody.loopcheckpoint import (
+    check_checkpointable,
+    controller_info,
+    loop_identity,
+    loop_state,
+    restore_loop,
+)
 
 if TYPE_CHECKING:
     from wingbeat.case import Case
@@ -383,20 +388,8 @@ class ClosedLoopFlight:
         return W, self.orbit(start if orbit is None else orbit)
 
     def _info(self) -> dict[str, object]:
-        ctl = self.controller
-        gains = getattr(ctl, "gains", None)
-        limit = getattr(ctl, "limit_rad", None)
-        weighting = getattr(ctl, "weighting", "")
         return {
-            **({"lqr_weighting": weighting} if weighting else {}),
-            **(
-                {"lqr_integral_action": getattr(ctl, "sums", None) is not None}
-                if hasattr(ctl, "sums")
-                else {}
-            ),
-            **({"pi_gains": dict(gains.__dict__)} if gains is not None else {}),
-            **({"input_limit_deg": math.degrees(limit)} if limit is not None else {}),
-            "control": type(ctl).__name__ if ctl is not None else "none",
+            **controller_info(self.controller),
             "latency_s": self.latency_s,
             "blend_fraction": self.blend_fraction,
             "kicks": [f"{k.axis}:{k.kind}:{k.value!r}@cycle{k.cycle}" for k in self.kicks],

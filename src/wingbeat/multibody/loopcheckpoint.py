@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, Protocol, cast
 
@@ -32,7 +33,7 @@ if TYPE_CHECKING:
     from wingbeat.multibody.closedloop import BodyState, Controller, Kick
     from wingbeat.multibody.controlinputs import InputSchedule
 
-__all__ = ["check_checkpointable", "loop_identity", "loop_state", "restore_loop"]
+__all__ = ["check_checkpointable", "controller_info", "loop_identity", "loop_state", "restore_loop"]
 
 Sample = tuple[float, FloatArray, dict[str, float]]
 
@@ -52,6 +53,21 @@ def check_checkpointable(controller: Controller | None) -> None:
             "checkpoint",
             f"needs a controller with state() and restore() methods ({type(controller).__name__} has none)",
         )
+
+
+def controller_info(ctl: Controller | None) -> dict[str, object]:
+    """A built-in controller's settings for the run's record (:attr:`FlightResult.info`): its
+    kind, and the LQR weighting and integral action, the PI gains or the input limit it has."""
+    gains = getattr(ctl, "gains", None)
+    limit = getattr(ctl, "limit_rad", None)
+    weighting = getattr(ctl, "weighting", "")
+    return {
+        **({"lqr_weighting": weighting} if weighting else {}),
+        **({"lqr_integral_action": getattr(ctl, "sums", None) is not None} if hasattr(ctl, "sums") else {}),
+        **({"pi_gains": dict(gains.__dict__)} if gains is not None else {}),
+        **({"input_limit_deg": math.degrees(limit)} if limit is not None else {}),
+        "control": type(ctl).__name__ if ctl is not None else "none",
+    }
 
 
 def loop_identity(
