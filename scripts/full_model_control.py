@@ -28,7 +28,9 @@ Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, n
    open loop (one wingbeat of latency), so its change is the trim's residual on the plates.
    Checkpointed every wingbeat (``hover100-checkpoint.npz``): run the script again to go on.
 4. ``hover100_qs``: the same 100 wingbeats from the quasi-steady trim, its integral action left
-   to find the plates' hover (for a plant whose plates' trim the iterations do not reach).
+   to find the plates' hover (for a plant whose plates' trim the iterations do not reach);
+   ``hover100_attitude``: ``hover100`` with the attitude-first weighting; ``hover100_10ms``:
+   with the pitch reflex's 10 ms latency (blend 0.3).
 """
 
 from __future__ import annotations
@@ -71,6 +73,8 @@ RUNS = {
     "roll100": (5e-3, 0.15, "roll:100deg@cycle{k}", LQRWeighting.ATTITUDE, 12, False),
     "hover100": (None, 0.5, None, LQRWeighting.HOVER, 100, True),
     "hover100_qs": (None, 0.5, None, LQRWeighting.HOVER, 100, False),
+    "hover100_attitude": (None, 0.5, None, LQRWeighting.ATTITUDE, 100, True),
+    "hover100_10ms": (10e-3, 0.3, None, LQRWeighting.HOVER, 100, True),
 }
 
 
