@@ -279,6 +279,8 @@ def test_trim_on_plates_evaluates_the_released_wingbeat_of_its_own_tether():
     seen = []
     pt = trim_on_plates(fmap, lin, evaluations=1, report=lambda p, r: seen.append(r))
     assert len(pt.history) == 2 and np.array_equal(seen[0], pt.history[1][1])
+    same = trim_on_plates(fmap, lin, evaluations=1, orbit=trim)  # the tether's orbit named: the default
+    assert np.array_equal(same.history[1][1], pt.history[1][1])
     body, u = trim_point(trim, pt.history[1][0])
     r = ClosedLoopFlight(case, steps_per_cycle=32, aero="full-coupled").run(
         2, start=(body, u), tethered_cycles=1, tether_orbit=trim.start()

@@ -314,6 +314,7 @@ def trim_on_plates(
     report: Callable[[FloatArray, FloatArray], object] | None = None,
     newton_steps: int = 0,
     follow_orbit: bool = False,
+    orbit: HoverTrim | None = None,
 ) -> PlatesTrim:
     """The periodic hover of the plates' map: Broyden's method on the unknowns of
     :func:`~.linearise.trim_hover`, from the quasi-steady trim ``lin.trim`` with the Jacobian
@@ -332,6 +333,9 @@ def trim_on_plates(
     on the plates' own wingbeat from the accepted point (:attr:`FullCoupledMap.released`)
     instead of the quasi-steady orbit, and the residual there is taken again (one more
     evaluation a step): at a trim the wake is then built on the orbit it is the trim of.
+    ``orbit``: the quasi-steady trim whose orbit the tether holds (default ``lin.trim``), for a
+    ``lin`` taken about a point that is not a quasi-steady trim (an earlier trim on the plates;
+    the unknowns are then relative to that point).
     """
     if lin.offset is None:
         raise InputError("lin.offset", "a trim on the plates needs the map's residual at the trim")
@@ -356,7 +360,7 @@ def trim_on_plates(
             fmap.blend_fraction,
             fmap.latency_s,
             fmap.tethered,
-            orbit=qs,
+            orbit=qs if orbit is None else orbit,
             substeps=fmap.substeps,
             path=tether["path"],
         )
