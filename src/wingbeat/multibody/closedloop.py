@@ -273,11 +273,9 @@ class ClosedLoopFlight:
             if ck is not None:
                 extra = loop_state(schedule, samples, self.controller)
                 save_checkpoint(ck, f, n, i, st, out, Pi, loads=loads, identity=ident, extra=extra)
-        result = f.result(out, cycles, _time.perf_counter() - wall, Pi, motion=motion)
+        result = f.result(out, cycles, _time.perf_counter() - wall, Pi, motion=motion, loads=loads)
         result.control = ControlRecord.of(result.t, schedule, samples, self.kicks)
         result.info.update(self._info(), tethered_cycles=W)
-        if isinstance(loads, LockstepFullLoads):  # (the flight's own loads did not run)
-            result.info["plate_resolution"] = loads.resolution()
         return result
 
     def _initial(
@@ -379,13 +377,18 @@ class ClosedLoopFlight:
                 "perturb", f"kick at wingbeat {early[0].cycle} falls in the tether (first {W} wingbeats)"
             )
         if path is not None:
-            N = self.flight.steps_per_cycle
-            if len(path) != N:
-                raise InputError(
-                    "tether_path", f"needs the body at each of the {N} steps of one wingbeat, got {len(path)}"
-                )
-            return W, list(path)
+            return W, self.checked_path(path, "tether_path")
         return W, self.orbit(start if orbit is None else orbit)
+
+    def checked_path(self, path: Sequence[BodyState], field: str) -> list[BodyState]:
+        """A tether's path (the main body at every step of one wingbeat), refused (as ``field``)
+        unless it has one state per step."""
+        N = self.flight.steps_per_cycle
+        if len(path) != N:
+            raise InputError(
+                field, f"needs the body at each of the {N} steps of one wingbeat, got {len(path)}"
+            )
+        return list(path)
 
     def _info(self) -> dict[str, object]:
         return {

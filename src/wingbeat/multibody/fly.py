@@ -299,8 +299,8 @@ class FreeFlight:
 
         return out, record
 
-    def _info(self, cycles: int, wall: float, impulse: FloatArray) -> dict[str, object]:
-        """The run's settings (:attr:`FlightResult.info`)."""
+    def _info(self, cycles: int, wall: float, impulse: FloatArray, loads: LoadModel) -> dict[str, object]:
+        """The run's settings (:attr:`FlightResult.info`); ``loads``: the run's load model."""
         return {
             "case": self.case.name,
             "cycles": int(cycles),
@@ -315,7 +315,7 @@ class FreeFlight:
             **({"wing_interaction": True} if self.wing_interaction else {}),
             **({"wing_interaction_left_out": self.pair_note} if self.pair_note else {}),
             "initial_impulse": [float(v) for v in impulse],
-            **({"plate_resolution": self.loads.resolution()} if hasattr(self.loads, "resolution") else {}),
+            **({"plate_resolution": loads.resolution()} if hasattr(loads, "resolution") else {}),
         }
 
     def result(
@@ -325,9 +325,11 @@ class FreeFlight:
         wall: float,
         impulse: FloatArray,
         motion: Motion | None = None,
+        loads: LoadModel | None = None,
     ) -> FlightResult:
         """The recorded samples as a :class:`FlightResult` (powers, body-axes torques, attitude);
-        ``motion`` is the wings' motion of the run (default :attr:`motion`)."""
+        ``motion`` and ``loads`` are the wings' motion and the load model of the run (default
+        :attr:`motion`, :attr:`loads`)."""
         out = {k: np.array(v) for k, v in samples.items()}
         m = self.motion if motion is None else motion
         t, x, R, V = out["t"], out["x"], out["R"], out["V"]
@@ -360,6 +362,6 @@ class FreeFlight:
             constraint_error=out["gerr"],
             wing_position=x[:, 1:],
             wing_quaternion=np.stack([SO3(R[:, 1]).as_quaternion(), SO3(R[:, 2]).as_quaternion()], 1),
-            info=self._info(cycles, wall, impulse),
+            info=self._info(cycles, wall, impulse, self.loads if loads is None else loads),
             wing_length_m=self.case.morphology.wing_length_m,
         )

@@ -119,16 +119,14 @@ class LockstepFullLoads:
         rule on the case's wingbeat alone would then resolve a chord's travel in fewer steps
         than the setting asks."""
         t: FloatArray = np.arange(self.grid.steps_per_cycle + 1, dtype=float) * self.h
-        out = []
-        for st in self.stations:
-            angles = [self.kin.evaluate(t), self.angles(0, t), self.angles(1, t)]
-            out.append(
-                max(
-                    substeps(station_motion(a, t, st.radius_m), st.chord_m, pivot, min_steps_per_chord)
-                    for a in angles
-                )
+        angles = [self.kin.evaluate(t), self.angles(0, t), self.angles(1, t)]
+        return [
+            max(
+                substeps(station_motion(a, t, st.radius_m), st.chord_m, pivot, min_steps_per_chord)
+                for a in angles
             )
-        return out
+            for st in self.stations
+        ]
 
     def resolution(self) -> dict[str, list[float]]:
         """Each station's sub-steps per integrator step and the fewest plate steps per chord

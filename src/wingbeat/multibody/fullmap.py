@@ -119,12 +119,7 @@ class FullCoupledMap(WingbeatMap):
         loads = self.loop.build(trim.inputs, substeps)[2]
         assert isinstance(loads, LockstepFullLoads)
         self.substeps = list(loads.m)
-        N = self.loop.flight.steps_per_cycle
-        if path is not None and len(path) != N:
-            raise InputError(
-                "path", f"needs the body at each of the {N} steps of one wingbeat, got {len(path)}"
-            )
-        self.path = None if path is None else list(path)
+        self.path = None if path is None else self.loop.checked_path(path, "path")
         self.released: list[BodyState] = []
 
     def build_wake(self) -> dict[str, np.ndarray]:
