@@ -20,7 +20,7 @@ Steps (each saved to ``OUT_DIR`` as it finishes; a finished step is read back, n
    trajectory folder. ``--lateral-from-qs``: the design's lateral block (roll, yaw, sideslip)
    from the quasi-steady map, the longitudinal one from the plates.
 3. ``hover100``: the issue's 100-wingbeat hover, from a trim on the plates (Broyden from the
-   plates' linearisation, :func:`wingbeat.multibody.fullmap.trim_on_plates`, 3 evaluations;
+   plates' linearisation, :func:`wingbeat.multibody.platestrim.trim_on_plates`, 3 evaluations;
    ``plates_trim.json``; ``--trim-newton K``: K Newton steps with finite-difference Jacobians
    instead, for a plates' trim far from the quasi-steady one; the tether holds the quasi-steady orbit, the wings flap with the
    plates' trim inputs, the body is released in the plates' trim state), the LQR's reference
@@ -48,20 +48,21 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from wingbeat.cases import load_case
 from wingbeat.liegroup import SO3
-from wingbeat.multibody.closedloop import BodyState, ClosedLoopFlight, parse_kick
+from wingbeat.multibody.bodystate import BodyState, load_path, save_path
+from wingbeat.multibody.closedloop import ClosedLoopFlight, parse_kick
 from wingbeat.multibody.controllers import LQRController, LQRWeighting, closed_loop_eigenvalues, design_lqr
 from wingbeat.multibody.controlmetrics import recovery
-from wingbeat.multibody.fullmap import FullCoupledMap, trim_on_plates, trim_point
+from wingbeat.multibody.fullmap import FullCoupledMap, trim_point
 from wingbeat.multibody.linearise import (
-    LATERAL,
-    LONGITUDINAL,
     HoverTrim,
     Linearisation,
     StroboscopicMap,
     linearise,
     to_vector,
     trim_hover,
+    with_lateral,
 )
+from wingbeat.multibody.platestrim import trim_on_plates
 
 #: label -> (latency s or None for one wingbeat, blend, kick, weighting, wingbeats after the
 #: release, trimmed on the plates)
@@ -130,27 +131,8 @@ def _design(
                 ),
                 trim,
             )
-            lins[f"{lat:.6g}"] = hybrid(lins[f"{lat:.6g}"], qs)
+            lins[f"{lat:.6g}"] = with_lateral(lins[f"{lat:.6g}"], qs)
     return lins
-
-
-def hybrid(full: Linearisation, qs: Linearisation) -> Linearisation:
-    """The plates' longitudinal block with the quasi-steady map's lateral one (the plates'
-    lateral differences do not converge in the step, docs/flight_control.md); the blocks
-    decouple by the mirror symmetry, so the cross terms are zero."""
-    lon, lat = list(LONGITUDINAL), list(LATERAL)
-    A = np.zeros((12, 12))
-    A[np.ix_(lon, lon)] = full.A[np.ix_(lon, lon)]
-    A[np.ix_(lat, lat)] = qs.A[np.ix_(lat, lat)]
-    PQ = []
-    for f, q in ((full.P, qs.P), (full.Q, qs.Q)):
-        M = np.zeros((12, 4))
-        M[np.ix_(lon, [0, 3])] = f[np.ix_(lon, [0, 3])]
-        M[np.ix_(lat, [1, 2])] = q[np.ix_(lat, [1, 2])]
-        PQ.append(M)
-    return Linearisation(
-        A, PQ[0], PQ[1], full.period_s, full.latency_s, full.trim, full.step_scale, full.offset
-    )
 
 
 def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearisation]) -> None:
@@ -239,17 +221,14 @@ def _fly(case, spc: int, W: int, out: Path, label: str, lins: dict[str, Linearis
 def _plates_trim(case, spc: int, W: int, out: Path, lin: Linearisation) -> tuple[HoverTrim, list | None]:
     """The hover trim on the plates (:func:`trim_on_plates`, 3 evaluations of W + 1 wingbeats
     each, from the linearisation's Jacobian and offset: its longitudinal block is the plates'
-    in the hybrid too) and the tether path its evaluation held the body on (None: the QS
+    in :func:`with_lateral`'s too) and the tether path its evaluation held the body on (None: the QS
     orbit); saved to ``plates_trim.json`` (and ``plates_trim_path.npz``) and read back."""
     path = out / "plates_trim.json"
     held = out / "plates_trim_path.npz"
     if path.exists():
         d = json.loads(path.read_text())
         body, u = trim_point(lin.trim, np.array(d["unknowns"]))
-        tether = None
-        if held.exists():
-            a = np.load(held)
-            tether = [BodyState(0, *row) for row in zip(a["t"], a["x"], a["R"], a["v"], a["w"])]
+        tether = load_path(held) if held.exists() else None
         return HoverTrim(body, u, d["residual"], d["evaluations"]), tether
     wall = time.perf_counter()
 
@@ -278,15 +257,7 @@ def _plates_trim(case, spc: int, W: int, out: Path, lin: Linearisation) -> tuple
         "wall_s": time.perf_counter() - wall,
     }
     if pt.tether_path is not None:
-        tp = pt.tether_path
-        np.savez(
-            held,
-            t=np.array([b.t_s for b in tp]),
-            x=np.array([b.position_m for b in tp]),
-            R=np.array([b.attitude for b in tp]),
-            v=np.array([b.velocity_m_s for b in tp]),
-            w=np.array([b.omega_rad_s for b in tp]),
-        )
+        save_path(pt.tether_path, held)
     path.write_text(json.dumps(entry, indent=1))
     return pt.trim, pt.tether_path
 
@@ -306,7 +277,7 @@ def _starts(res, trim, T: float, R: float) -> list[list[float]]:
     return rows
 
 
-#: ``--trim-newton K``: the plates' trim by K Newton steps (:func:`~wingbeat.multibody.fullmap.newton`), not Broyden's 3 evaluations
+#: ``--trim-newton K``: the plates' trim by K Newton steps (:func:`~wingbeat.multibody.platestrim.newton`), not Broyden's 3 evaluations
 NEWTON_STEPS = 0
 #: ``--follow-orbit`` (with ``--trim-newton``): each Newton step's tether on the plates' own wingbeat
 FOLLOW_ORBIT = False

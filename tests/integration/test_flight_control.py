@@ -365,8 +365,9 @@ def test_trim_step_and_broyden_from_a_wrong_point_land_on_the_trim(lin):
     as on the plates): one Newton step (trim_step) lands on the iterated trim to well under a
     hundredth of that (Newton's quadratic convergence), and Broyden's updates, each one run
     of the map, go on to below 1e-8 rad."""
-    from wingbeat.multibody.fullmap import broyden, trim_jacobian, trim_point, trim_step
+    from wingbeat.multibody.fullmap import trim_jacobian, trim_point, trim_step
     from wingbeat.multibody.linearise import HoverTrim, scales
+    from wingbeat.multibody.platestrim import broyden
 
     smap, L = lin
     off = np.array([0.01, 0.0, 0.0, 0.01])
@@ -390,12 +391,13 @@ def test_trim_step_and_broyden_from_a_wrong_point_land_on_the_trim(lin):
 
 
 def test_newton_with_a_wrong_jacobian_lands_on_the_trim(lin):
-    """fullmap.newton from a point 0.6 deg of inputs off the trim, its first Jacobian's input
+    """platestrim.newton from a point 0.6 deg of inputs off the trim, its first Jacobian's input
     columns twice too large (the plates' wake memory makes such an error, docs/flight_control.md):
     the later steps' finite-difference Jacobians still take it to the iterated trim, below
     1e-7 rad, within 4 steps."""
-    from wingbeat.multibody.fullmap import newton, trim_jacobian, trim_point
+    from wingbeat.multibody.fullmap import trim_jacobian, trim_point
     from wingbeat.multibody.linearise import HoverTrim, scales
+    from wingbeat.multibody.platestrim import newton
 
     smap, L = lin
     wrong = HoverTrim(L.trim.body, L.trim.inputs + np.array([0.01, 0.0, 0.0, 0.01]), float("nan"), 0)
@@ -417,7 +419,7 @@ def test_newton_halves_a_step_that_does_not_reduce_the_residual():
     """r(p) = atan(p - 5) from 0 with the true slope 1/26: the full step (35.7) overshoots to a
     larger residual, so does its half; the quarter step reduces it, and Newton goes on to the
     root."""
-    from wingbeat.multibody.fullmap import newton
+    from wingbeat.multibody.platestrim import newton
 
     def residual(p):
         return np.arctan(p - 5.0)
@@ -451,7 +453,7 @@ def test_newton_takes_the_residual_anew_at_each_accepted_point():
     """``on_step``: a residual that the step itself changes (a tether's path) is taken again at
     each accepted point; here the same function, so the root is the same and each accepted point
     appears twice in the history."""
-    from wingbeat.multibody.fullmap import newton
+    from wingbeat.multibody.platestrim import newton
 
     def residual(p):
         return np.arctan(p - 5.0)

@@ -259,7 +259,7 @@ def test_trim_on_plates_evaluates_the_released_wingbeat_of_its_own_tether():
     body released in the point's state) against an independent path: ClosedLoopFlight.run
     with tether_orbit, no controller. Wake unmanaged (as in the map test above)."""
     from wingbeat.multibody.closedloop import ClosedLoopFlight
-    from wingbeat.multibody.fullmap import FullCoupledMap, trim_on_plates, trim_point
+    from wingbeat.multibody.fullmap import FullCoupledMap, trim_point
     from wingbeat.multibody.linearise import (
         LONGITUDINAL,
         StroboscopicMap,
@@ -268,6 +268,7 @@ def test_trim_on_plates_evaluates_the_released_wingbeat_of_its_own_tether():
         to_vector,
         trim_hover,
     )
+    from wingbeat.multibody.platestrim import trim_on_plates
 
     case = load_case("fruitfly-earth").with_updates(full_model={**SMALL, "merge_tolerance": 0.0})
     smap = StroboscopicMap(case, steps_per_cycle=32, added_inertia=True)

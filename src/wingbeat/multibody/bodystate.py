@@ -4,6 +4,7 @@ multibody state with the body in it (the wings on their joints)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -12,11 +13,13 @@ from wingbeat.liegroup import SO3, FloatArray, cross
 from wingbeat.multibody.flytrim import fly_pose
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     from wingbeat.multibody.dae import MultibodySystem
     from wingbeat.multibody.fly import FreeFlight
     from wingbeat.multibody.flygrid import Motion
 
-__all__ = ["BodyState", "State", "fly_state"]
+__all__ = ["BodyState", "State", "fly_state", "load_path", "save_path"]
 
 #: The multibody state ``(x, R, V)``.
 State = tuple[FloatArray, FloatArray, FloatArray]
@@ -73,3 +76,27 @@ def fly_state(
         V[1 + side, :3] = Rr.T @ (vb + cross(wb, p))
         V[1 + side, 3:] = Rr.T @ wb + wr
     return system.project(t, x, R, V)
+
+
+def save_path(path: Sequence[BodyState], file: str | Path) -> None:
+    """Save a path (one :class:`BodyState` per step, e.g. a tether's) to ``file`` (.npz), all
+    or nothing (written beside it, then renamed)."""
+    file = Path(file)
+    tmp = file.with_name(file.name + ".tmp.npz")
+    np.savez(
+        tmp,
+        cycle=np.array([b.cycle for b in path]),
+        t=np.array([b.t_s for b in path]),
+        x=np.array([b.position_m for b in path]),
+        R=np.array([b.attitude for b in path]),
+        v=np.array([b.velocity_m_s for b in path]),
+        w=np.array([b.omega_rad_s for b in path]),
+    )
+    tmp.replace(file)
+
+
+def load_path(file: str | Path) -> list[BodyState]:
+    """The path :func:`save_path` saved, the same bits."""
+    a = np.load(Path(file))
+    rows = zip(a["cycle"], a["t"], a["x"], a["R"], a["v"], a["w"], strict=True)
+    return [BodyState(int(k), float(t), x, R, v, w) for k, t, x, R, v, w in rows]

@@ -88,6 +88,12 @@ class ClosedLoopFlight:
         The fluid's added inertia in the mass matrix (each body's own block; the wing-wing blocks
         of :mod:`.wingpair` are tabulated for the prescribed wingbeat and are left out under
         control), none in the quasi-steady loads; implied by ``"full-coupled"``.
+
+    Attributes
+    ----------
+    substeps : list of int or None
+        The plates' sub-steps per station of :meth:`run` (None: set by the start's inputs), e.g.
+        a plates' trim's own (:attr:`~.fullmap.FullCoupledMap.substeps`), to repeat its wingbeat.
     """
 
     def __init__(
@@ -126,6 +132,7 @@ class ClosedLoopFlight:
         self.blend_fraction = float(blend_fraction)
         self.kicks = tuple(kicks)
         self.period_s = self.flight.kin.period_s
+        self.substeps: list[int] | None = None
 
     def build(
         self, u0: ArrayLike, substeps: Sequence[int] | None = None
@@ -231,7 +238,7 @@ class ClosedLoopFlight:
         f = self.flight
         wall = _time.perf_counter()
         u0 = np.zeros(len(INPUTS)) if start is None else np.asarray(start[1], dtype=float)
-        schedule, motion, loads, system = self.build(u0)
+        schedule, motion, loads, system = self.build(u0, self.substeps)
         self.loads = loads  # the last run's load model (the lockstep plates' history)
         N, h = f.steps_per_cycle, f.h
         n = int(cycles) * N
@@ -243,7 +250,7 @@ class ClosedLoopFlight:
             W,
             (start, tether_orbit),
             tether_path,
-        )
+        ) + repr(getattr(loads, "m", None))  # the plates' sub-steps too
         samples: list[tuple[float, FloatArray, dict[str, float]]] = []
         post, sample = self._hooks(schedule, motion, loads, system, samples, n, W, path, release)
         st0, Pi = self._initial(start, path[0] if W else None, system, motion, loads, n)

@@ -20,16 +20,17 @@ wingbeats' loads scatter about it.
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
+from collections.abc import Sequence
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from wingbeat.errors import InputError
 from wingbeat.liegroup import FloatArray
+from wingbeat.multibody.blendedloads import BlendedLoads
 from wingbeat.multibody.closedloop import BodyState, fly_state
+from wingbeat.multibody.flyloads import CoupledQuasiSteadyLoads, qs_components
 from wingbeat.multibody.flylockstep import LockstepFullLoads
 from wingbeat.multibody.integrator import integrate
 from wingbeat.multibody.linearise import (
@@ -40,7 +41,6 @@ from wingbeat.multibody.linearise import (
     Linearisation,
     WingbeatMap,
     from_vector,
-    scales,
     to_vector,
 )
 
@@ -49,16 +49,7 @@ if TYPE_CHECKING:
 
     from wingbeat.case import Case
 
-__all__ = [
-    "FullCoupledMap",
-    "PlatesTrim",
-    "broyden",
-    "newton",
-    "trim_jacobian",
-    "trim_on_plates",
-    "trim_point",
-    "trim_step",
-]
+__all__ = ["FullCoupledMap", "trim_jacobian", "trim_point", "trim_step"]
 
 _UNKNOWN_Z = TRIM_STATE  # (the unknowns and equations of trim_hover)
 _UNKNOWN_U = TRIM_INPUTS
@@ -90,6 +81,9 @@ class FullCoupledMap(WingbeatMap):
     path : sequence of BodyState, optional
         The tether's path instead of ``orbit``'s quasi-steady one: the main body at every step
         of one wingbeat, e.g. :attr:`released` of an earlier call (the plates' own wingbeat).
+    plates_weight : float
+        The plates' share of the released wingbeat's loads, the coupled quasi-steady loads the
+        rest (:class:`~.blendedloads.BlendedLoads`, a trim's homotopy); 1 (the default): the plates.
 
     Attributes
     ----------
@@ -108,9 +102,13 @@ class FullCoupledMap(WingbeatMap):
         orbit: HoverTrim | None = None,
         substeps: Sequence[int] | None = None,
         path: Sequence[BodyState] | None = None,
+        plates_weight: float = 1.0,
     ):
         if int(tethered) != tethered or tethered < 1:
             raise InputError("tethered", f"must be an integer >= 1 wingbeats, got {tethered}")
+        if not 0.0 <= plates_weight <= 1.0:
+            raise InputError("plates_weight", f"must be in [0, 1], got {plates_weight}")
+        self.plates_weight = float(plates_weight)
         super().__init__(case, steps_per_cycle, blend_fraction, latency_s, aero="full-coupled")
         self.trim = trim
         self.orbit_trim = trim if orbit is None else orbit
@@ -147,8 +145,16 @@ class FullCoupledMap(WingbeatMap):
         N = f.steps_per_cycle
         i0 = self.tethered * N
         t0 = i0 * f.h
-        schedule, motion, loads, system = self.loop.build(u_from, self.substeps)
-        assert isinstance(loads, LockstepFullLoads)
+        schedule, motion, plates, system = self.loop.build(u_from, self.substeps)
+        assert isinstance(plates, LockstepFullLoads)
+        loads: LockstepFullLoads | BlendedLoads = plates
+        if self.plates_weight < 1.0:
+            comps = qs_components(True)  # the added inertia is in this plant's mass matrix
+            hover = plates.hover
+            assert hover is not None  # (the plates always carry it)
+            qs = CoupledQuasiSteadyLoads(f.case, motion, f.config, f.coupled_stations, hover, comps)
+            loads = BlendedLoads(qs, plates, self.plates_weight)
+            system = f.build_system(motion, loads)
         self.blend(schedule, t0, u_from, u_to)
         loads.start(None)
         loads.restore(wake)
@@ -194,191 +200,3 @@ def trim_step(lin: Linearisation) -> tuple[BodyState, FloatArray]:
         )
     step = np.asarray(np.linalg.solve(trim_jacobian(lin), -lin.offset[_ROWS]), dtype=np.float64)
     return trim_point(lin.trim, step)
-
-
-@dataclass(frozen=True)
-class PlatesTrim:
-    """A hover trim on the plates (:func:`trim_on_plates`).
-
-    Attributes
-    ----------
-    trim : HoverTrim
-        The evaluated point of smallest residual (its ``residual`` in the units of
-        :func:`~.linearise.trim_hover`; ``iterations``: the map evaluations made).
-    history : list of (unknowns, residual)
-        Every point, the start (the quasi-steady trim, residual ``lin.offset``) first: the
-        unknowns (6,) relative to the quasi-steady trim (pitch rad, vx and vz m/s, q rad/s,
-        stroke offset and amplitude rad) and the residual's longitudinal rows (6,), scaled.
-    tether_path : list of BodyState or None
-        The path the tether held the body on in :attr:`trim`'s evaluation (``follow_orbit``),
-        None for the quasi-steady orbit: a flight from this trim repeats that evaluation with
-        ``ClosedLoopFlight.run(..., tether_path=...)``.
-    """
-
-    trim: HoverTrim
-    history: list[tuple[FloatArray, FloatArray]]
-    tether_path: list[BodyState] | None = None
-
-    @property
-    def best(self) -> tuple[FloatArray, FloatArray]:
-        """The history's entry of smallest largest residual (the point of :attr:`trim`)."""
-        return _smallest(self.history)
-
-
-def _smallest(history: list[tuple[FloatArray, FloatArray]]) -> tuple[FloatArray, FloatArray]:
-    """The entry whose residual's largest component is smallest."""
-    return min(history, key=lambda h: float(np.abs(h[1]).max()))
-
-
-def broyden(
-    residual: Callable[[FloatArray], FloatArray],
-    J: FloatArray,
-    r0: FloatArray,
-    evaluations: int,
-    tol: float,
-) -> list[tuple[FloatArray, FloatArray]]:
-    """Broyden's method ("good" update) from the unknowns 0 with residual ``r0`` and Jacobian
-    ``J``: at most ``evaluations`` calls of ``residual``, stopping below ``tol`` (largest
-    component); every point and its residual, the start first."""
-    p, r = np.zeros(len(r0)), np.asarray(r0, dtype=float)
-    J = np.array(J, dtype=float)
-    history = [(p, r)]
-    for _ in range(evaluations):
-        if np.abs(r).max() <= tol:
-            break
-        s = np.linalg.solve(J, -r)
-        p_new = p + s
-        r_new = residual(p_new)
-        J = J + np.outer(r_new - r - J @ s, s) / (s @ s)
-        p, r = p_new, r_new
-        history.append((p, r))
-    return history
-
-
-def newton(
-    residual: Callable[[FloatArray], FloatArray],
-    J: FloatArray,
-    r0: FloatArray,
-    iterations: int,
-    tol: float,
-    fd_step: float = 1e-3,
-    halvings: int = 3,
-    on_step: Callable[[FloatArray], FloatArray] | None = None,
-) -> list[tuple[FloatArray, FloatArray]]:
-    """Newton's method from the unknowns 0 with residual ``r0``: the first step from ``J``,
-    each later one from the Jacobian by forward differences of ``residual`` at the point
-    (step ``fd_step``, one call per unknown), halved up to ``halvings`` times while the
-    residual's largest component does not fall. For a map whose Jacobian the starting
-    linearisation does not give (on the plates the wake remembers the inputs, so a held input
-    change moves the trim more than the linearisation's does); at most ``iterations`` steps,
-    stopping below ``tol``. Every point and its residual, the start first (the differencing
-    points too). ``on_step(p)``, if given, is called at each accepted point and returns its
-    residual anew (a residual that the step changes itself, such as a tether's path)."""
-    p, r = np.zeros(len(r0)), np.asarray(r0, dtype=float)
-    J = np.array(J, dtype=float)
-    history = [(p, r)]
-    for it in range(iterations):
-        if np.abs(r).max() <= tol:
-            break
-        if it > 0:
-            for j in range(len(p)):
-                e = np.zeros(len(p))
-                e[j] = fd_step
-                rj = residual(p + e)
-                history.append((p + e, rj))
-                J[:, j] = (rj - r) / fd_step
-        s = np.linalg.solve(J, -r)
-        for _ in range(halvings + 1):
-            q, rq = p + s, residual(p + s)
-            history.append((q, rq))
-            if np.abs(rq).max() < np.abs(r).max():
-                break
-            s = 0.5 * s
-        p, r = q, rq
-        if on_step is not None:
-            r = np.asarray(on_step(p), dtype=float)
-            history.append((p, r))
-    return history
-
-
-def trim_on_plates(
-    fmap: FullCoupledMap,
-    lin: Linearisation,
-    evaluations: int = 3,
-    tol: float = 1e-3,
-    report: Callable[[FloatArray, FloatArray], object] | None = None,
-    newton_steps: int = 0,
-    follow_orbit: bool = False,
-    orbit: HoverTrim | None = None,
-) -> PlatesTrim:
-    """The periodic hover of the plates' map: Broyden's method on the unknowns of
-    :func:`~.linearise.trim_hover`, from the quasi-steady trim ``lin.trim`` with the Jacobian
-    and residual of ``lin`` (``linearise(fmap, trim, ...)``, its ``offset``); the first step is
-    :func:`trim_step`'s. Each evaluation builds the wake anew with the point's inputs (the body
-    held on the quasi-steady orbit of ``lin.trim``, the plates stepping as ``fmap``'s) and flies one released wingbeat from the
-    point's body state: ``fmap.tethered + 1`` wingbeats on the plates. A sustained input change
-    also changes the wake, which the linearisation (the wake built with the trim's inputs)
-    does not see, hence the updates. ``report(unknowns, residual)`` after each evaluation.
-
-    ``newton_steps`` > 0: :func:`newton` instead, that many steps, each after the first with
-    the Jacobian by forward differences of this residual (7 evaluations or more a step;
-    ``evaluations`` is then not used). Broyden's secant updates diverged on the Mars vehicle,
-    whose plates' trim lies far from the quasi-steady one (docs/flight_control.md).
-    ``follow_orbit`` (with ``newton_steps``): after each Newton step the tether holds the body
-    on the plates' own wingbeat from the accepted point (:attr:`FullCoupledMap.released`)
-    instead of the quasi-steady orbit, and the residual there is taken again (one more
-    evaluation a step): at a trim the wake is then built on the orbit it is the trim of.
-    ``orbit``: the quasi-steady trim whose orbit the tether holds (default ``lin.trim``), for a
-    ``lin`` taken about a point that is not a quasi-steady trim (an earlier trim on the plates;
-    the unknowns are then relative to that point).
-    """
-    if lin.offset is None:
-        raise InputError("lin.offset", "a trim on the plates needs the map's residual at the trim")
-    if int(evaluations) != evaluations or evaluations < 1:
-        raise InputError("evaluations", f"must be an integer >= 1, got {evaluations}")
-    if int(newton_steps) != newton_steps or newton_steps < 0:
-        raise InputError("newton_steps", f"must be an integer >= 0, got {newton_steps}")
-    qs = lin.trim
-    sc = scales(fmap)
-    unknown = np.concatenate([sc[_UNKNOWN_Z], [1.0, 1.0]])
-
-    tether: dict[str, list[BodyState] | None] = {"path": None}
-    released: dict[bytes, list[BodyState]] = {}
-    held_on: dict[bytes, list[BodyState] | None] = {}  # (point, residual) -> the tether's path
-
-    def residual(ph: FloatArray) -> FloatArray:
-        body, u = trim_point(qs, ph * unknown)
-        m = FullCoupledMap(
-            fmap.loop.flight.case,
-            HoverTrim(body, u, math.nan, 0),
-            fmap.loop.flight.steps_per_cycle,
-            fmap.blend_fraction,
-            fmap.latency_s,
-            fmap.tethered,
-            orbit=qs if orbit is None else orbit,
-            substeps=fmap.substeps,
-            path=tether["path"],
-        )
-        b1 = m(body, u)
-        released[np.asarray(ph, dtype=float).tobytes()] = m.released
-        r: FloatArray = ((to_vector(b1, body) - to_vector(body, body)) / sc)[_ROWS]
-        held_on[np.asarray(ph, dtype=float).tobytes() + r.tobytes()] = tether["path"]
-        if report is not None:
-            report(ph * unknown, r)
-        return r
-
-    def follow(ph: FloatArray) -> FloatArray:
-        tether["path"] = released[np.asarray(ph, dtype=float).tobytes()]
-        return residual(ph)
-
-    J = trim_jacobian(lin) * unknown[None, :] / sc[_ROWS, None]
-    r0 = lin.offset[_ROWS] / sc[_ROWS]
-    if newton_steps:
-        history = newton(residual, J, r0, int(newton_steps), tol, on_step=follow if follow_orbit else None)
-    else:
-        history = broyden(residual, J, r0, int(evaluations), tol)
-    ph, r = _smallest(history)
-    path = held_on.get(np.asarray(ph, dtype=float).tobytes() + np.asarray(r, dtype=float).tobytes())
-    body, u = trim_point(qs, ph * unknown)
-    history = [(q * unknown, rq) for q, rq in history]
-    return PlatesTrim(HoverTrim(body, u, float(np.abs(r).max()), len(history) - 1), history, path)

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -48,6 +48,7 @@ __all__ = [
     "blend_phase",
     "linearise",
     "trim_hover",
+    "with_lateral",
 ]
 
 #: The 12 state components of ``z`` (units: m, rad, m/s, rad/s).
@@ -310,3 +311,21 @@ def linearise(
         PQ.append(M)
     offset = z1 - to_vector(ref, ref)
     return Linearisation(A, PQ[0], PQ[1], smap.period_s, smap.latency_s, trim, step_scale, offset)
+
+
+def with_lateral(lon: Linearisation, lat: Linearisation) -> Linearisation:
+    """``lon``'s longitudinal block with ``lat``'s lateral one (its trim, latency and offset
+    ``lon``'s): for the plates, whose lateral differences do not converge in the step (their
+    wakes' merges part; docs/flight_control.md), with the quasi-steady map's lateral block. The
+    blocks decouple by the mirror symmetry of a hover, so the cross terms are zero."""
+    lo, la = list(LONGITUDINAL), list(LATERAL)
+    A = np.zeros((12, 12))
+    A[np.ix_(lo, lo)] = lon.A[np.ix_(lo, lo)]
+    A[np.ix_(la, la)] = lat.A[np.ix_(la, la)]
+    PQ = []
+    for f, q in ((lon.P, lat.P), (lon.Q, lat.Q)):
+        M = np.zeros((12, len(INPUTS)))
+        M[np.ix_(lo, [0, 3])] = f[np.ix_(lo, [0, 3])]
+        M[np.ix_(la, [1, 2])] = q[np.ix_(la, [1, 2])]
+        PQ.append(M)
+    return replace(lon, A=A, P=PQ[0], Q=PQ[1])

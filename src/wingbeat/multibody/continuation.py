@@ -1,0 +1,253 @@
+"""The plates' hover trim by continuation from the quasi-steady trim (issue 16).
+
+Released from the quasi-steady trim, the Mars vehicle's plates pitch the body by 26 to 34 deg
+in one wingbeat; Broyden's and Newton's methods on that one-wingbeat residual diverged or
+stalled at a residual of 0.2 (docs/flight_control.md). Here the released wingbeat's loads are
+``(1 - w)`` the coupled quasi-steady loads plus ``w`` the plates' (``FullCoupledMap(...,
+plates_weight=w)``, :class:`~.blendedloads.BlendedLoads`), and the trim is followed in steps of
+``w`` from the QS trim (``w = 0``: exactly, the plates then only build their wake) to the
+plates' own (``w = 1``). Each step starts from a secant prediction through the last two trims,
+with the last Jacobian, so it stays where the residual is nearly linear; a step that does not
+converge is halved.
+
+The wake remembers the orbit it was shed on (at one point the residual was 0.25 with the body
+tethered on the QS orbit and 0.83 on the plates' own wingbeat). So after each step's trim the
+tether moves to the wingbeat the plates gave there (:attr:`FullCoupledMap.released`), and the
+residual is taken anew: the trim at ``w = 1`` is accepted only when it holds on the path it
+flies itself. The blend is a device of the solver; only ``w = 1`` is a result.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from wingbeat.errors import InputError
+from wingbeat.liegroup import FloatArray
+from wingbeat.multibody.bodystate import BodyState
+from wingbeat.multibody.fullmap import _ROWS, _UNKNOWN_Z, FullCoupledMap, trim_jacobian, trim_point
+from wingbeat.multibody.linearise import HoverTrim, Linearisation, scales, to_vector
+
+if TYPE_CHECKING:
+    from wingbeat.case import Case
+
+__all__ = ["ContinuationStep", "ContinuedTrim", "PlatesResidual", "continue_trim"]
+
+
+class PlatesResidual:
+    """The trim's residual on the blended plates' map: ``unknowns (6,) -> residual (6,)``, both
+    scaled as in :func:`~.fullmap.trim_on_plates` (the unknowns relative to the QS trim: pitch,
+    vx, vz, q, stroke offset, amplitude; the residual: the longitudinal rows of one wingbeat's
+    change). One map per input vector is kept for the current path and weight, so a change of
+    the body state alone reuses its wake (one released wingbeat, not the tether's too)."""
+
+    def __init__(self, case: Case, qs: HoverTrim, steps_per_cycle: int, tethered: int):
+        self.case, self.qs = case, qs
+        self.spc, self.tethered = int(steps_per_cycle), int(tethered)
+        base = FullCoupledMap(case, qs, self.spc, tethered=self.tethered)
+        self.substeps = base.substeps
+        self.sc = scales(base)
+        self.unknown = np.concatenate([self.sc[_UNKNOWN_Z], [1.0, 1.0]])
+        self.weight = 0.0
+        self.path: list[BodyState] | None = None  # None: the QS orbit
+        self._maps: dict[bytes, FullCoupledMap] = {}
+        self.evaluations = 0
+        self.released: dict[bytes, list[BodyState]] = {}
+
+    def set(self, weight: float, path: list[BodyState] | None) -> None:
+        """Move to ``weight`` and tether ``path``; the kept maps (their wakes) go if the path does."""
+        if path is not self.path:
+            self._maps.clear()
+        self.weight, self.path = float(weight), path
+        for m in self._maps.values():
+            m.plates_weight = self.weight  # the wake does not depend on the weight
+
+    def __call__(self, ph: FloatArray) -> FloatArray:
+        body, u = trim_point(self.qs, np.asarray(ph, dtype=float) * self.unknown)
+        key = u.tobytes()
+        m = self._maps.get(key)
+        if m is None:
+            m = FullCoupledMap(
+                self.case,
+                HoverTrim(body, u, math.nan, 0),
+                self.spc,
+                tethered=self.tethered,
+                orbit=self.qs,
+                substeps=self.substeps,
+                path=self.path,
+                plates_weight=self.weight,
+            )
+            self._maps[key] = m
+        b1 = m(body, u)
+        self.evaluations += 1
+        self.released[np.asarray(ph, dtype=float).tobytes()] = m.released
+        r: FloatArray = ((to_vector(b1, body) - to_vector(body, body)) / self.sc)[_ROWS]
+        return r
+
+
+def _largest(r: FloatArray) -> float:
+    return float(np.abs(r).max())
+
+
+def fd_jacobian(
+    residual: Callable[[FloatArray], FloatArray], p: FloatArray, r: FloatArray, step: float
+) -> FloatArray:
+    """Forward differences of ``residual`` at ``p`` (``r = residual(p)``), one call per unknown."""
+    J = np.zeros((len(r), len(p)))
+    for j in range(len(p)):
+        e = np.zeros(len(p))
+        e[j] = step
+        J[:, j] = (residual(p + e) - r) / step
+    return J
+
+
+def secant_newton(
+    residual: Callable[[FloatArray], FloatArray],
+    p: FloatArray,
+    r: FloatArray,
+    J: FloatArray,
+    tol: float,
+    steps: int,
+    fd_step: float = 1e-3,
+    halvings: int = 2,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Newton's method with Broyden's updates of ``J``: at most ``steps`` steps from ``p``
+    (residual ``r``), each halved up to ``halvings`` times while the residual's largest
+    component does not fall; a step that still does not lower it renews ``J`` by forward
+    differences at ``p`` instead. ``(p, r, J)`` at the end (``max |r| <= tol`` if converged)."""
+    p, r, J = np.array(p, dtype=float), np.array(r, dtype=float), np.array(J, dtype=float)
+    for _ in range(steps):
+        if _largest(r) <= tol:
+            break
+        s = np.linalg.solve(J, -r)
+        for _ in range(halvings + 1):
+            rq = residual(p + s)
+            if _largest(rq) < _largest(r):
+                break
+            s = 0.5 * s
+        else:
+            J = fd_jacobian(residual, p, r, fd_step)
+            continue
+        J = J + np.outer(rq - r - J @ s, s) / (s @ s)
+        p, r = p + s, rq
+    return p, r, J
+
+
+@dataclass(frozen=True)
+class ContinuationStep:
+    """One weight's trim: ``weight``; ``unknowns`` (6,) relative to the QS trim (pitch rad, vx
+    and vz m/s, q rad/s, stroke offset and amplitude rad); ``residual`` (6,) scaled, with the
+    tether on the trim's own released wingbeat; the map runs taken so far."""
+
+    weight: float
+    unknowns: FloatArray
+    residual: FloatArray
+    evaluations: int
+
+
+@dataclass(frozen=True)
+class ContinuedTrim:
+    """The result of :func:`continue_trim`: the plates' trim (``trim``, at weight 1, its
+    ``residual`` the largest scaled component, ``iterations`` the map runs), the tether ``path``
+    it holds on (its own released wingbeat), every weight's step (failed ones are absent) and
+    the tolerance asked."""
+
+    trim: HoverTrim
+    path: list[BodyState] | None
+    steps: list[ContinuationStep]
+    tol: float
+
+    @property
+    def converged(self) -> bool:
+        """Whether the continuation reached the plates (weight 1) within ``tol`` on the trim's
+        own path."""
+        return bool(self.steps) and self.steps[-1].weight == 1.0 and self.trim.residual <= self.tol
+
+
+def continue_trim(
+    case: Case,
+    qs_lin: Linearisation,
+    steps_per_cycle: int,
+    tethered: int = 3,
+    first_step: float = 0.25,
+    tol: float = 1e-3,
+    newton_steps: int = 6,
+    path_passes: int = 8,
+    smallest_step: float = 1.0 / 64,
+    report: Callable[[float, FloatArray, FloatArray], object] | None = None,
+) -> ContinuedTrim:
+    """The plates' hover trim, followed from the QS trim ``qs_lin.trim`` (its linearisation
+    gives the first Jacobian: the residual's at ``w = 0``) in steps of the plates' weight.
+
+    Each weight: :func:`secant_newton` (``newton_steps``, to a quarter of ``tol``) from the
+    secant prediction through the last two trims, then the tether moved to the trim's own
+    released wingbeat. At weight 1 that is repeated (at most ``path_passes`` times) until the
+    residual on the trim's own path is within ``tol``. A weight whose Newton iteration does not
+    converge halves the step, down to ``smallest_step``, below which the continuation stops
+    and returns what it reached (:attr:`ContinuedTrim.converged` False, as for a weight 1 whose
+    path passes run out: the pass of smallest residual is returned).
+    ``report(weight, unknowns, residual)`` after each map run."""
+    if not 0 < first_step <= 1:
+        raise InputError("first_step", f"must be in (0, 1], got {first_step}")
+    R = PlatesResidual(case, qs_lin.trim, steps_per_cycle, tethered)
+
+    def residual(ph: FloatArray) -> FloatArray:
+        r = R(ph)
+        if report is not None:
+            report(R.weight, ph * R.unknown, r)
+        return r
+
+    J = trim_jacobian(qs_lin) * R.unknown[None, :] / R.sc[_ROWS, None]
+    done: list[tuple[float, FloatArray, FloatArray, list[BodyState] | None]] = [
+        (0.0, np.zeros(6), np.zeros(6), None)
+    ]
+    steps: list[ContinuationStep] = []
+    dw = float(first_step)
+    while done[-1][0] < 1.0 and dw >= smallest_step:
+        w0, p0, _, path0 = done[-1]
+        w = min(1.0, w0 + dw)
+        p = p0 if len(done) < 2 else p0 + (w - w0) / (w0 - done[-2][0]) * (p0 - done[-2][1])
+        R.set(w, path0)
+        reached = _at_weight(R, residual, p, J, tol, newton_steps, path_passes if w == 1.0 else 1)
+        if reached is None:
+            dw *= 0.5
+            continue
+        p, r, J, own = reached
+        done.append((w, p, r, own))
+        steps.append(ContinuationStep(w, p * R.unknown, r, R.evaluations))
+    w, p, r, path = done[-1]
+    body, u = trim_point(qs_lin.trim, p * R.unknown)
+    return ContinuedTrim(HoverTrim(body, u, _largest(r), R.evaluations), path, steps, tol)
+
+
+def _at_weight(
+    R: PlatesResidual,
+    residual: Callable[[FloatArray], FloatArray],
+    p: FloatArray,
+    J: FloatArray,
+    tol: float,
+    newton_steps: int,
+    passes: int,
+) -> tuple[FloatArray, FloatArray, FloatArray, list[BodyState]] | None:
+    """The trim at ``R``'s weight from ``p``: Newton on the current tether path, then the
+    tether moved to the trim's own released wingbeat, ``passes`` times at most (fewer once the
+    residual on the new path is within ``tol``). ``(p, r, J, path)`` of the pass whose residual
+    ``r`` on its own ``path`` is smallest; None if Newton did not converge."""
+    r = residual(p)
+    best: tuple[FloatArray, FloatArray, FloatArray, list[BodyState]] | None = None
+    for _ in range(passes):
+        p, r, J = secant_newton(residual, p, r, J, 0.25 * tol, newton_steps)
+        if _largest(r) > tol:
+            return best
+        own = R.released[np.asarray(p, dtype=float).tobytes()]
+        R.set(R.weight, own)
+        r = residual(p)
+        if best is None or _largest(r) < _largest(best[1]):
+            best = (p, r, J, own)
+        if _largest(r) <= tol:
+            break
+    return best

@@ -1,0 +1,106 @@
+"""The plates' hover trim by continuation (wingbeat.multibody.continuation, issue 16).
+
+(a) the blend of the loads is the weighted sum of its two models, and at weight 0 the plates'
+    map is the coupled quasi-steady map (an independent path: StroboscopicMap); (b) the trim
+    the continuation returns is one: flown by ClosedLoopFlight (not the map) from that trim with
+    its tether path, the released wingbeat closes on itself within the trim's tolerance, where
+    the quasi-steady trim misses by far more. Small plates (3 stations, 10 steps per chord,
+    50 steps per cycle (the Mars trim needs them: at 32 the QS trim fails), 1 tethered wingbeat): checks of the method, not of the model's
+    convergence (docs/flight_control.md has the converged figures).
+"""
+
+import numpy as np
+import pytest
+
+from wingbeat.cases import load_case
+from wingbeat.errors import InputError
+from wingbeat.multibody.blendedloads import BlendedLoads
+
+SMALL = {"span_stations": 3, "min_steps_per_chord": 10.0, "cycles": 1, "average_cycles": 1}
+SPC = 50
+
+
+class _Constant:
+    """A load model of constant loads and power, counting its steps."""
+
+    def __init__(self, value):
+        self.value, self.steps, self.hover = float(value), 0, "table"
+
+    def __call__(self, t, x, R, V):
+        return np.full((3, 6), self.value)
+
+    def power(self, t, x, R, V):
+        return np.full(2, 10 * self.value)
+
+    def advance(self, *args):
+        self.steps += 1
+
+
+def test_blended_loads_are_the_weighted_sum_and_step_the_plates():
+    qs, plates = _Constant(2.0), _Constant(6.0)
+    b = BlendedLoads(qs, plates, 0.25)
+    assert np.array_equal(b(0.0, None, None, None), np.full((3, 6), 3.0))
+    assert np.array_equal(b.power(0.0, None, None, None), np.full(2, 30.0))
+    b.advance(0, 0.0, None, None, None)
+    assert (plates.steps, qs.steps) == (1, 0) and b.hover == "table"
+    with pytest.raises(ValueError, match="weight"):
+        BlendedLoads(qs, plates, 1.5)
+
+
+@pytest.fixture(scope="module")
+def mars():
+    from wingbeat.multibody.linearise import StroboscopicMap, linearise, trim_hover
+
+    case = load_case("fruitfly-mars").with_updates(full_model=SMALL)
+    T = case.kinematics.period_s
+    smap = StroboscopicMap(case, steps_per_cycle=SPC, added_inertia=True, latency_s=T)
+    trim = trim_hover(smap)
+    return case, smap, trim, linearise(smap, trim)
+
+
+def test_the_plates_map_at_weight_zero_is_the_quasi_steady_map(mars):
+    from wingbeat.multibody.fullmap import FullCoupledMap
+
+    case, smap, trim, _ = mars
+    with pytest.raises(InputError, match="plates_weight"):
+        FullCoupledMap(case, trim, SPC, tethered=1, plates_weight=-0.1)
+    b0 = FullCoupledMap(case, trim, SPC, tethered=1, plates_weight=0.0)(trim.body, trim.inputs)
+    qs = smap(trim.body, trim.inputs)
+    w = np.abs(qs.omega_rad_s).max() + np.abs(trim.body.omega_rad_s).max()
+    # the same plant and loads a wingbeat later in time (the tether's): equal up to rounding
+    assert np.abs(b0.omega_rad_s - qs.omega_rad_s).max() < 1e-8 * w
+    assert np.abs(b0.attitude - qs.attitude).max() < 1e-10
+    assert np.abs(b0.omega_rad_s - trim.body.omega_rad_s).max() < 1e-6 * w  # the QS trim, periodic
+
+
+def test_continuation_finds_a_trim_that_flies_itself_on_the_plates(mars):
+    from wingbeat.liegroup import SO3
+    from wingbeat.multibody.bodystate import BodyState
+    from wingbeat.multibody.closedloop import ClosedLoopFlight
+    from wingbeat.multibody.continuation import PlatesResidual, continue_trim
+    from wingbeat.multibody.linearise import LONGITUDINAL, to_vector
+
+    case, _, qs_trim, qs_lin = mars
+    tol = 1e-3
+    ct = continue_trim(case, qs_lin, SPC, tethered=1, first_step=0.5, tol=tol)
+    assert ct.converged and ct.path is not None and ct.trim.residual <= tol
+    assert [s.weight for s in ct.steps][-1] == 1.0
+    # the QS trim is far from a trim of the plates: the continuation had work to do
+    R = PlatesResidual(case, qs_trim, SPC, 1)
+    R.set(1.0, None)
+    assert np.abs(R(np.zeros(6))).max() > 20 * tol
+    fl = ClosedLoopFlight(case, steps_per_cycle=SPC, aero="full-coupled")
+    fl.substeps = R.substeps
+    r = fl.run(2, start=ct.trim.start(), tethered_cycles=1, tether_path=ct.path)
+    k = 2 * SPC
+    end = BodyState(
+        0,
+        float(r.t[k]),
+        r.body_position[k],
+        SO3.from_quaternion(r.body_quaternion[k]).matrix,
+        r.body_velocity[k],
+        r.body_omega[k],
+    )
+    b = ct.trim.body
+    change = ((to_vector(end, b) - to_vector(b, b)) / R.sc)[list(LONGITUDINAL)]
+    assert np.abs(change).max() <= tol, change
