@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from wingbeat.errors import InputError
+from wingbeat.errors import InputError, ModelDivergedError
 from wingbeat.liegroup import FloatArray
 from wingbeat.multibody.bodystate import BodyState
 from wingbeat.multibody.fullmap import _ROWS, _UNKNOWN_Z, FullCoupledMap, trim_jacobian, trim_point
@@ -40,10 +40,12 @@ __all__ = ["ContinuationStep", "ContinuedTrim", "PlatesResidual", "continue_trim
 
 class PlatesResidual:
     """The trim's residual on the blended plates' map: ``unknowns (6,) -> residual (6,)``, both
-    scaled as in :func:`~.fullmap.trim_on_plates` (the unknowns relative to the QS trim: pitch,
+    scaled as in :func:`~.platestrim.trim_on_plates` (the unknowns relative to the QS trim: pitch,
     vx, vz, q, stroke offset, amplitude; the residual: the longitudinal rows of one wingbeat's
     change). One map per input vector is kept for the current path and weight, so a change of
-    the body state alone reuses its wake (one released wingbeat, not the tether's too)."""
+    the body state alone reuses its wake (one released wingbeat, not the tether's too). A
+    point whose plates diverge (:class:`~wingbeat.errors.ModelDivergedError`, e.g. a Newton
+    step too far out) has an infinite residual, which the iterations below refuse."""
 
     def __init__(self, case: Case, qs: HoverTrim, steps_per_cycle: int, tethered: int):
         self.case, self.qs = case, qs
@@ -82,8 +84,11 @@ class PlatesResidual:
                 plates_weight=self.weight,
             )
             self._maps[key] = m
-        b1 = m(body, u)
         self.evaluations += 1
+        try:
+            b1 = m(body, u)
+        except ModelDivergedError:  # a point too far out for the plates: no residual there
+            return np.full(len(_ROWS), np.inf)
         self.released[np.asarray(ph, dtype=float).tobytes()] = m.released
         r: FloatArray = ((to_vector(b1, body) - to_vector(body, body)) / self.sc)[_ROWS]
         return r
@@ -175,7 +180,7 @@ def continue_trim(
     tethered: int = 3,
     first_step: float = 0.25,
     tol: float = 1e-3,
-    newton_steps: int = 6,
+    newton_steps: int = 10,
     path_passes: int = 8,
     smallest_step: float = 1.0 / 64,
     report: Callable[[float, FloatArray, FloatArray], object] | None = None,
@@ -183,10 +188,11 @@ def continue_trim(
     """The plates' hover trim, followed from the QS trim ``qs_lin.trim`` (its linearisation
     gives the first Jacobian: the residual's at ``w = 0``) in steps of the plates' weight.
 
-    Each weight: :func:`secant_newton` (``newton_steps``, to a quarter of ``tol``) from the
-    secant prediction through the last two trims, then the tether moved to the trim's own
-    released wingbeat. At weight 1 that is repeated (at most ``path_passes`` times) until the
-    residual on the trim's own path is within ``tol``. A weight whose Newton iteration does not
+    Each weight: :func:`secant_newton` (``newton_steps``, to a quarter of the tolerance:
+    ``tol`` at weight 1, five times that below) from the secant prediction through the last
+    two trims, then the tether moved to the trim's own released wingbeat. At weight 1 that is
+    repeated (at most ``path_passes`` times) until the residual on the trim's own path is
+    within ``tol``. A weight whose Newton iteration does not
     converge halves the step, down to ``smallest_step``, below which the continuation stops
     and returns what it reached (:attr:`ContinuedTrim.converged` False, as for a weight 1 whose
     path passes run out: the pass of smallest residual is returned).
@@ -212,7 +218,10 @@ def continue_trim(
         w = min(1.0, w0 + dw)
         p = p0 if len(done) < 2 else p0 + (w - w0) / (w0 - done[-2][0]) * (p0 - done[-2][1])
         R.set(w, path0)
-        reached = _at_weight(R, residual, p, J, tol, newton_steps, path_passes if w == 1.0 else 1)
+        final = w == 1.0  # (the weights between are a way there: a looser tolerance)
+        reached = _at_weight(
+            R, residual, p, J, tol if final else 5 * tol, newton_steps, path_passes if final else 1
+        )
         if reached is None:
             dw *= 0.5
             continue
@@ -239,6 +248,8 @@ def _at_weight(
     ``r`` on its own ``path`` is smallest; None if Newton did not converge."""
     r = residual(p)
     best: tuple[FloatArray, FloatArray, FloatArray, list[BodyState]] | None = None
+    if not np.isfinite(r).all():
+        return None
     for _ in range(passes):
         p, r, J = secant_newton(residual, p, r, J, 0.25 * tol, newton_steps)
         if _largest(r) > tol:
