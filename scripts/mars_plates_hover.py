@@ -1,19 +1,22 @@
 """The Mars vehicle's hover on the full model's plates (issue 16, docs/flight_control.md).
 
     python scripts/mars_plates_hover.py [STEPS_PER_CYCLE] [OUT_DIR] [--wingbeats N] [--tethered W]
-        [--open M] [--case NAME]
+        [--open M] [--case NAME] [--lateral-from-qs] [--seed U1,...,U6 [--seed-weight W]]
 
 Each step is saved to ``OUT_DIR`` as it finishes and read back, not rerun:
 
 1. ``trim.json``, ``trim_path.npz``: the quasi-steady trim (added inertia in the mass matrix,
    as the plant has it) and the plates' hover trim followed from it by continuation
    (:func:`wingbeat.multibody.continuation.continue_trim`); the tether path is the plates' own
-   wingbeat at that trim.
+   wingbeat at that trim, held in the symmetry plane. A continuation that runs out of passes
+   is saved (``trim_partial.npz``) and resumed (3 times a run); ``--seed``: start from these
+   unknowns (relative to the QS trim: pitch rad, vx, vz m/s, q rad/s, stroke offset and
+   amplitude rad) at the plates' weight ``--seed-weight`` (default 1), e.g. an earlier run's.
 2. ``design.npz``, ``design.json``: the plates' stroboscopic map at their trim (the tether on
    that path, W wingbeats), linearised by forward differences (step 1e-3 of the scales, 18
-   runs); its longitudinal block with the quasi-steady map's lateral one
-   (:func:`~wingbeat.multibody.linearise.with_lateral`); the modes beside the QS map's at the
-   QS trim; the hover-weighted LQR with integral action over 5 wingbeats, latency one
+   runs), its two blocks (:func:`~wingbeat.multibody.linearise.with_lateral`; with
+   ``--lateral-from-qs`` the lateral one from the QS map at the QS trim); the modes beside the
+   QS map's at the QS trim; the hover-weighted LQR with integral action over 5 wingbeats, latency one
    wingbeat, and its closed-loop spectral radius.
 3. ``hover.json`` and ``hover/``: that LQR flown for N wingbeats after the tether
    (checkpointed every wingbeat: ``hover-checkpoint.npz``), the state at every wingbeat start,
@@ -25,6 +28,7 @@ Each step is saved to ``OUT_DIR`` as it finishes and read back, not rerun:
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -37,7 +41,7 @@ from wingbeat.cases import load_case
 from wingbeat.liegroup import SO3
 from wingbeat.multibody.bodystate import BodyState, load_path, save_path
 from wingbeat.multibody.closedloop import ClosedLoopFlight
-from wingbeat.multibody.continuation import continue_trim
+from wingbeat.multibody.continuation import ContinuationStep, ContinuedTrim, continue_trim
 from wingbeat.multibody.controllers import LQRController, LQRWeighting, closed_loop_eigenvalues, design_lqr
 from wingbeat.multibody.fullmap import FullCoupledMap, trim_point
 from wingbeat.multibody.linearise import (
@@ -51,8 +55,53 @@ from wingbeat.multibody.linearise import (
 )
 
 
-def _trim(case, spc: int, W: int, out: Path, qs_lin: Linearisation) -> tuple[HoverTrim, list, list[int]]:
-    """The plates' trim, its tether path and the plates' sub-steps (continuation; read back)."""
+def _save_partial(ct: ContinuedTrim, out: Path) -> None:
+    """A continuation's result, to resume from (``trim_partial.npz`` and its path)."""
+    st = ct.steps
+    if ct.path is not None:
+        save_path(ct.path, out / "trim_partial_path.npz")
+    tmp = out / "trim_partial.tmp.npz"
+    np.savez(
+        tmp,
+        weight=np.array([s.weight for s in st]),
+        unknowns=np.array([s.unknowns for s in st]),
+        residual=np.array([s.residual for s in st]),
+        evaluations=np.array([s.evaluations for s in st]),
+        jacobian=ct.jacobian if ct.jacobian is not None else np.full((6, 6), np.nan),
+        map_runs=ct.trim.iterations,
+        has_path=ct.path is not None,
+    )
+    tmp.replace(out / "trim_partial.npz")
+
+
+def _load_partial(out: Path, qs: HoverTrim, tol: float) -> ContinuedTrim | None:
+    f = out / "trim_partial.npz"
+    if not f.exists():
+        return None
+    a = np.load(f)
+    steps = [
+        ContinuationStep(float(w), u, r, int(e))
+        for w, u, r, e in zip(a["weight"], a["unknowns"], a["residual"], a["evaluations"])
+    ]
+    body, u = trim_point(qs, steps[-1].unknowns)
+    path = load_path(out / "trim_partial_path.npz") if bool(a["has_path"]) else None
+    J = None if np.isnan(a["jacobian"]).any() else a["jacobian"]
+    return ContinuedTrim(
+        HoverTrim(body, u, float(np.abs(steps[-1].residual).max()), int(a["map_runs"])), path, steps, tol, J
+    )
+
+
+def _trim(
+    case,
+    spc: int,
+    W: int,
+    out: Path,
+    qs_lin: Linearisation,
+    seed: list[float] | None,
+    seed_weight: float = 1.0,
+) -> tuple[HoverTrim, list, list[int]]:
+    """The plates' trim, its tether path and the plates' sub-steps (continuation, resumed from
+    ``trim_partial.npz`` or from ``seed``, the unknowns at ``seed_weight``, if given; read back)."""
     f, fp = out / "trim.json", out / "trim_path.npz"
     if not f.exists():
         wall = time.perf_counter()
@@ -63,15 +112,24 @@ def _trim(case, spc: int, W: int, out: Path, qs_lin: Linearisation) -> tuple[Hov
                 flush=True,
             )
 
-        ct = continue_trim(case, qs_lin, spc, W, report=report)
+        tol = 1e-3
+        resume = _load_partial(out, qs_lin.trim, tol)
+        if resume is None and seed is not None:
+            st = ContinuationStep(seed_weight, np.array(seed), np.full(6, np.inf), 0)
+            b, u = trim_point(qs_lin.trim, st.unknowns)
+            resume = ContinuedTrim(HoverTrim(b, u, math.inf, 0), None, [st], tol)
+        for _ in range(RESUMES):
+            ct = continue_trim(case, qs_lin, spc, W, tol=tol, report=report, resume=resume)
+            _save_partial(ct, out)
+            if ct.converged:
+                break
+            resume = ct
         if not ct.converged:
-            raise SystemExit(f"the continuation stopped at weight {ct.steps[-1].weight if ct.steps else 0}")
-        body = ct.trim.body
+            raise SystemExit(
+                f"the continuation stopped at weight {ct.steps[-1].weight if ct.steps else 0}, residual {ct.trim.residual:.3g}"
+            )
         entry = {
-            "unknowns": (to_vector(body, qs_lin.trim.body) - to_vector(qs_lin.trim.body, qs_lin.trim.body))[
-                [4, 6, 8, 10]
-            ].tolist()
-            + (ct.trim.inputs - qs_lin.trim.inputs)[[0, 3]].tolist(),
+            "unknowns": ct.steps[-1].unknowns.tolist(),
             "inputs_rad": ct.trim.inputs.tolist(),
             "qs_inputs_rad": qs_lin.trim.inputs.tolist(),
             "residual": ct.trim.residual,
@@ -85,6 +143,7 @@ def _trim(case, spc: int, W: int, out: Path, qs_lin: Linearisation) -> tuple[Hov
                 }
                 for s in ct.steps
             ],
+            "seeded": seed is not None,
             "substeps": FullCoupledMap(case, qs_lin.trim, spc, tethered=W).substeps,
             "wall_s": time.perf_counter() - wall,
         }
@@ -94,6 +153,13 @@ def _trim(case, spc: int, W: int, out: Path, qs_lin: Linearisation) -> tuple[Hov
     d = json.loads(f.read_text())
     body, u = trim_point(qs_lin.trim, np.array(d["unknowns"]))
     return HoverTrim(body, u, d["residual"], d["map_runs"]), load_path(fp), d["substeps"]
+
+
+#: ``--lateral-from-qs``: the design's lateral block from the QS map at the QS trim, not the plates'
+LATERAL_FROM_QS = False
+
+#: continuations a run makes at most (each resuming the last: more passes of the tether's path)
+RESUMES = 3
 
 
 def _design(case, spc, W, out, trim, path, substeps, qs_lin) -> tuple[Linearisation, np.ndarray]:
@@ -116,7 +182,8 @@ def _design(case, spc, W, out, trim, path, substeps, qs_lin) -> tuple[Linearisat
             "wall_s": time.perf_counter() - wall,
         }
         (out / "design.json").write_text(json.dumps(info, indent=1))
-    design = with_lateral(lin, qs_lin)
+    # the plates' own blocks (their cross terms, zero by the symmetry, dropped), or the QS lateral
+    design = with_lateral(lin, qs_lin if LATERAL_FROM_QS else lin)
     K = design_lqr(
         design, case.morphology.wing_length_m, weighting=LQRWeighting.HOVER, integral_wingbeats=5.0
     )
@@ -151,9 +218,40 @@ def _errors(res, trim: HoverTrim, path: list[BodyState], W: int, T: float, R: fl
     }
 
 
+def _logged(inner: LQRController, trim: HoverTrim, R: float):
+    """The LQR, printing the state it samples (position in R, attitude in deg, input change)."""
+
+    def logged(s):
+        u = inner(s)
+        z = to_vector(s, trim.body) - to_vector(trim.body, trim.body)
+        print(
+            f"k={s.cycle:3d} pos/R {np.round(z[:3] / R, 4).tolist()} att deg {np.round(np.degrees(z[3:6]), 3).tolist()}"
+            f" du deg {np.round(np.degrees(u - trim.inputs), 2).tolist()}",
+            flush=True,
+        )
+        return u
+
+    logged.memory = inner.memory  # type: ignore[attr-defined]
+    logged.state = inner.state  # type: ignore[attr-defined]  # (the checkpoint keeps its memory)
+    logged.restore = inner.restore  # type: ignore[attr-defined]
+    return logged
+
+
 def main() -> None:
-    args, opts = [], {"--wingbeats": "100", "--tethered": "3", "--open": "12", "--case": "fruitfly-mars"}
-    it = iter(sys.argv[1:])
+    args, opts = (
+        [],
+        {
+            "--wingbeats": "100",
+            "--tethered": "3",
+            "--open": "12",
+            "--case": "fruitfly-mars",
+            "--seed": "",
+            "--seed-weight": "1",
+        },
+    )
+    global LATERAL_FROM_QS
+    LATERAL_FROM_QS = "--lateral-from-qs" in sys.argv
+    it = iter(a for a in sys.argv[1:] if a != "--lateral-from-qs")
     for a in it:
         if a in opts:
             opts[a] = next(it)
@@ -168,10 +266,11 @@ def main() -> None:
     smap = StroboscopicMap(case, steps_per_cycle=spc, added_inertia=True, latency_s=T)
     qs_trim = trim_hover(smap)
     qs_lin = linearise(smap, qs_trim)
-    trim, path, substeps = _trim(case, spc, W, out, qs_lin)
+    seed = [float(v) for v in opts["--seed"].split(",")] if opts["--seed"] else None
+    trim, path, substeps = _trim(case, spc, W, out, qs_lin, seed, float(opts["--seed-weight"]))
     print("plates' trim inputs", trim.inputs.tolist(), "residual", trim.residual, flush=True)
     design, K = _design(case, spc, W, out, trim, path, substeps, qs_lin)
-    runs = {"hover": (LQRController(K, design), n)} | ({"open": (None, m)} if m else {})
+    runs = {"hover": (_logged(LQRController(K, design), trim, R), n)} | ({"open": (None, m)} if m else {})
     for label, (ctl, cycles) in runs.items():
         if (out / f"{label}.json").exists():
             continue

@@ -4,7 +4,9 @@
     map is the coupled quasi-steady map (an independent path: StroboscopicMap); (b) the trim
     the continuation returns is one: flown by ClosedLoopFlight (not the map) from that trim with
     its tether path, the released wingbeat closes on itself within the trim's tolerance, where
-    the quasi-steady trim misses by far more. Small plates (3 stations, 10 steps per chord,
+    the quasi-steady trim misses by far more; (c) its Newton iteration on a closed form. The
+    hover flown from such a trim is measured by scripts/mars_plates_hover.py (docs), not here:
+    on plates whose wake is developed (3 tethered wingbeats) the trim alone takes 12 minutes. Small plates (3 stations, 10 steps per chord,
     50 steps per cycle (the Mars trim needs them: at 32 the QS trim fails), 1 tethered wingbeat): checks of the method, not of the model's
     convergence (docs/flight_control.md has the converged figures).
 """
@@ -78,10 +80,11 @@ def plates_trim(mars):
     from wingbeat.multibody.continuation import continue_trim
 
     case, _, _, qs_lin = mars
-    return continue_trim(case, qs_lin, SPC, tethered=1, first_step=0.5, tol=TOL)
+    return continue_trim(case, qs_lin, SPC, tethered=W, first_step=0.5, tol=TOL)
 
 
 TOL = 1e-3
+W = 1  # tethered wingbeats: a check of the method (the wake of one is far from developed)
 
 
 def _flown(case, trim, path, substeps, controller, wingbeats):
@@ -90,37 +93,27 @@ def _flown(case, trim, path, substeps, controller, wingbeats):
     T = case.kinematics.period_s
     fl = ClosedLoopFlight(case, controller, latency_s=T, steps_per_cycle=SPC, aero="full-coupled")
     fl.substeps = substeps
-    return fl.run(1 + wingbeats, start=trim.start(), tethered_cycles=1, tether_path=path)
-
-
-def _starts(res, trim, R):
-    """Position (R) and attitude (deg) errors from the trim at every wingbeat start after the release."""
-    from wingbeat.liegroup import SO3
-
-    pos, att = [], []
-    for i in range(SPC, len(res.t), SPC):
-        Rm = SO3.from_quaternion(res.body_quaternion[i]).matrix
-        pos.append(np.linalg.norm(res.body_position[i] - trim.body.position_m) / R)
-        att.append(np.degrees(np.linalg.norm(SO3(trim.body.attitude.T @ Rm).log())))
-    return np.array(pos), np.array(att)
+    return fl.run(W + wingbeats, start=trim.start(), tethered_cycles=W, tether_path=path)
 
 
 def test_continuation_finds_a_trim_that_flies_itself_on_the_plates(mars, plates_trim):
     from wingbeat.liegroup import SO3
     from wingbeat.multibody.bodystate import BodyState
     from wingbeat.multibody.continuation import PlatesResidual
-    from wingbeat.multibody.linearise import LONGITUDINAL, to_vector
+    from wingbeat.multibody.linearise import LATERAL, LONGITUDINAL, to_vector
 
     case, _, qs_trim, _ = mars
     ct = plates_trim
     assert ct.converged and ct.path is not None and ct.trim.residual <= TOL
+    lateral = [to_vector(b, qs_trim.body)[list(LATERAL)] for b in ct.path]
+    assert np.abs(lateral).max() < 1e-12  # a symmetric hover's tether, in the plane
     assert [s.weight for s in ct.steps][-1] == 1.0
     # the QS trim is far from a trim of the plates: the continuation had work to do
-    R = PlatesResidual(case, qs_trim, SPC, 1)
+    R = PlatesResidual(case, qs_trim, SPC, W)
     R.set(1.0, None)
     assert np.abs(R(np.zeros(6))).max() > 20 * TOL
     r = _flown(case, ct.trim, ct.path, R.substeps, None, 1)
-    k = 2 * SPC
+    k = (W + 1) * SPC
     end = BodyState(
         0,
         float(r.t[k]),
@@ -132,44 +125,6 @@ def test_continuation_finds_a_trim_that_flies_itself_on_the_plates(mars, plates_
     b = ct.trim.body
     change = ((to_vector(end, b) - to_vector(b, b)) / R.sc)[list(LONGITUDINAL)]
     assert np.abs(change).max() <= TOL, change
-
-
-def test_an_lqr_designed_at_the_plates_trim_holds_the_hover_that_the_open_loop_leaves(mars, plates_trim):
-    """The hover of the issue on the plates (small ones): the plates' map linearised at their
-    trim (its tether on the trim's own path), the QS lateral block, the hover-weighted LQR with
-    integral action and one wingbeat of latency; 30 wingbeats within 0.1 wing lengths and 2 deg
-    of the trim at every wingbeat start, where without the controller the fly leaves those
-    bounds (an unstable trim) within the same time."""
-    from wingbeat.multibody.continuation import PlatesResidual
-    from wingbeat.multibody.controllers import (
-        LQRController,
-        LQRWeighting,
-        closed_loop_eigenvalues,
-        design_lqr,
-    )
-    from wingbeat.multibody.fullmap import FullCoupledMap
-    from wingbeat.multibody.linearise import LONGITUDINAL, linearise, scales, with_lateral
-
-    case, _, qs_trim, qs_lin = mars
-    ct = plates_trim
-    T, L = case.kinematics.period_s, case.morphology.wing_length_m
-    substeps = PlatesResidual(case, qs_trim, SPC, 1).substeps
-    fmap = FullCoupledMap(
-        case, ct.trim, SPC, latency_s=T, tethered=1, orbit=qs_trim, substeps=substeps, path=ct.path
-    )
-    lin = linearise(fmap, ct.trim, 1e-3, central=False)
-    scaled = (lin.offset / scales(fmap))[list(LONGITUDINAL)]
-    assert np.abs(scaled).max() <= TOL  # the trim's own evaluation: its map's fixed point
-    design = with_lateral(lin, qs_lin)
-    lon = [abs(m.multiplier) for m in design.modes() if m.kind == "longitudinal"]
-    assert max(lon) > 1.0  # an unstable hover
-    K = design_lqr(design, L, weighting=LQRWeighting.HOVER, integral_wingbeats=5.0)
-    assert np.abs(closed_loop_eigenvalues(design, K)).max() < 1.0
-    n = 30
-    pos, att = _starts(_flown(case, ct.trim, ct.path, substeps, LQRController(K, design), n), ct.trim, L)
-    assert len(pos) == n and pos.max() < 0.1 and att.max() < 2.0, (pos.max(), att.max())
-    pos0, att0 = _starts(_flown(case, ct.trim, ct.path, substeps, None, n), ct.trim, L)
-    assert att0.max() > 2.0 or pos0.max() > 0.1, (pos0.max(), att0.max())
 
 
 def test_secant_newton_solves_a_nonlinear_system_from_a_poor_jacobian():

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -30,12 +30,12 @@ from wingbeat.errors import InputError, ModelDivergedError
 from wingbeat.liegroup import FloatArray
 from wingbeat.multibody.bodystate import BodyState
 from wingbeat.multibody.fullmap import _ROWS, _UNKNOWN_Z, FullCoupledMap, trim_jacobian, trim_point
-from wingbeat.multibody.linearise import HoverTrim, Linearisation, scales, to_vector
+from wingbeat.multibody.linearise import LATERAL, HoverTrim, Linearisation, from_vector, scales, to_vector
 
 if TYPE_CHECKING:
     from wingbeat.case import Case
 
-__all__ = ["ContinuationStep", "ContinuedTrim", "PlatesResidual", "continue_trim"]
+__all__ = ["ContinuationStep", "ContinuedTrim", "PlatesResidual", "continue_trim", "in_plane"]
 
 
 class PlatesResidual:
@@ -92,6 +92,20 @@ class PlatesResidual:
         self.released[np.asarray(ph, dtype=float).tobytes()] = m.released
         r: FloatArray = ((to_vector(b1, body) - to_vector(body, body)) / self.sc)[_ROWS]
         return r
+
+
+def in_plane(path: list[BodyState], ref: BodyState) -> list[BodyState]:
+    """``path`` with its lateral components (y, roll, yaw, vy, p, r, relative to the level
+    ``ref``) set to zero: the tether of a symmetric hover. Fed back unchanged, the lateral part
+    of each released wingbeat (rounding at first) goes into the next tether, and over the path
+    passes the plates' lateral instability grew it to 0.05 rad/s of yaw rate on the small test
+    plates, so that the trim's hover started with a lateral swing."""
+    out = []
+    for b in path:
+        z = to_vector(b, ref)
+        z[list(LATERAL)] = 0.0
+        out.append(replace(from_vector(z, ref), cycle=b.cycle, t_s=b.t_s))
+    return out
 
 
 def _largest(r: FloatArray) -> float:
@@ -156,15 +170,16 @@ class ContinuationStep:
 
 @dataclass(frozen=True)
 class ContinuedTrim:
-    """The result of :func:`continue_trim`: the plates' trim (``trim``, at weight 1, its
-    ``residual`` the largest scaled component, ``iterations`` the map runs), the tether ``path``
-    it holds on (its own released wingbeat), every weight's step (failed ones are absent) and
-    the tolerance asked."""
+    """The result of :func:`continue_trim`: the plates' trim (``trim``, at the last weight
+    reached, its ``residual`` the largest scaled component, ``iterations`` the map runs), the
+    tether ``path`` it holds on (its own released wingbeat), every weight's step (failed ones
+    are absent), the tolerance asked and the last Jacobian (scaled; to resume from)."""
 
     trim: HoverTrim
     path: list[BodyState] | None
     steps: list[ContinuationStep]
     tol: float
+    jacobian: FloatArray | None = None
 
     @property
     def converged(self) -> bool:
@@ -184,6 +199,7 @@ def continue_trim(
     path_passes: int = 8,
     smallest_step: float = 1.0 / 64,
     report: Callable[[float, FloatArray, FloatArray], object] | None = None,
+    resume: ContinuedTrim | None = None,
 ) -> ContinuedTrim:
     """The plates' hover trim, followed from the QS trim ``qs_lin.trim`` (its linearisation
     gives the first Jacobian: the residual's at ``w = 0``) in steps of the plates' weight.
@@ -192,11 +208,13 @@ def continue_trim(
     ``tol`` at weight 1, five times that below) from the secant prediction through the last
     two trims, then the tether moved to the trim's own released wingbeat. At weight 1 that is
     repeated (at most ``path_passes`` times) until the residual on the trim's own path is
-    within ``tol``. A weight whose Newton iteration does not
-    converge halves the step, down to ``smallest_step``, below which the continuation stops
-    and returns what it reached (:attr:`ContinuedTrim.converged` False, as for a weight 1 whose
-    path passes run out: the pass of smallest residual is returned).
-    ``report(weight, unknowns, residual)`` after each map run."""
+    within ``tol``. A weight whose Newton iteration does not converge halves the step, down to
+    ``smallest_step``, below which the continuation stops and returns what it reached
+    (:attr:`ContinuedTrim.converged` False, as for a weight 1 whose path passes run out: the
+    pass of smallest residual is returned). ``resume``: an earlier result of the same settings
+    to go on from (its last step, path and Jacobian; without a Jacobian, one by forward
+    differences at its last point). ``report(weight, unknowns, residual)``
+    after each map run."""
     if not 0 < first_step <= 1:
         raise InputError("first_step", f"must be in (0, 1], got {first_step}")
     R = PlatesResidual(case, qs_lin.trim, steps_per_cycle, tethered)
@@ -212,25 +230,42 @@ def continue_trim(
         (0.0, np.zeros(6), np.zeros(6), None)
     ]
     steps: list[ContinuationStep] = []
+    if resume is not None and resume.steps:
+        steps = list(resume.steps)
+        done += [(st.weight, st.unknowns / R.unknown, st.residual, None) for st in steps]
+        done[-1] = done[-1][:3] + (resume.path,)
+        R.evaluations = resume.trim.iterations
+        if resume.jacobian is None:  # (a point known without its Jacobian): differences there
+            R.set(done[-1][0], resume.path)
+            J = fd_jacobian(residual, done[-1][1], residual(done[-1][1]), 1e-3)
+        else:
+            J = np.array(resume.jacobian, dtype=float)
     dw = float(first_step)
-    while done[-1][0] < 1.0 and dw >= smallest_step:
+    while dw >= smallest_step and not (done[-1][0] == 1.0 and _largest(done[-1][2]) <= tol):
         w0, p0, _, path0 = done[-1]
         w = min(1.0, w0 + dw)
-        p = p0 if len(done) < 2 else p0 + (w - w0) / (w0 - done[-2][0]) * (p0 - done[-2][1])
+        p = p0 if len(done) < 2 or w == w0 else p0 + (w - w0) / (w0 - done[-2][0]) * (p0 - done[-2][1])
         R.set(w, path0)
         final = w == 1.0  # (the weights between are a way there: a looser tolerance)
         reached = _at_weight(
             R, residual, p, J, tol if final else 5 * tol, newton_steps, path_passes if final else 1
         )
         if reached is None:
+            if w == w0:  # weight 1 again, from the same point: it would fail the same way
+                break
             dw *= 0.5
             continue
         p, r, J, own = reached
+        if w == w0:  # weight 1 again (resumed): this pass replaces the last
+            done.pop()
+            steps.pop()
         done.append((w, p, r, own))
         steps.append(ContinuationStep(w, p * R.unknown, r, R.evaluations))
+        if final:
+            break
     w, p, r, path = done[-1]
     body, u = trim_point(qs_lin.trim, p * R.unknown)
-    return ContinuedTrim(HoverTrim(body, u, _largest(r), R.evaluations), path, steps, tol)
+    return ContinuedTrim(HoverTrim(body, u, _largest(r), R.evaluations), path, steps, tol, J)
 
 
 def _at_weight(
@@ -254,7 +289,7 @@ def _at_weight(
         p, r, J = secant_newton(residual, p, r, J, 0.25 * tol, newton_steps)
         if _largest(r) > tol:
             return best
-        own = R.released[np.asarray(p, dtype=float).tobytes()]
+        own = in_plane(R.released[np.asarray(p, dtype=float).tobytes()], R.qs.body)
         R.set(R.weight, own)
         r = residual(p)
         if best is None or _largest(r) < _largest(best[1]):
