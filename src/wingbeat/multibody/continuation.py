@@ -31,6 +31,7 @@ from wingbeat.liegroup import FloatArray
 from wingbeat.multibody.bodystate import BodyState
 from wingbeat.multibody.fullmap import _ROWS, _UNKNOWN_Z, FullCoupledMap, trim_jacobian, trim_point
 from wingbeat.multibody.linearise import LATERAL, HoverTrim, Linearisation, from_vector, scales, to_vector
+from wingbeat.multibody.platestrim import halved_step
 
 if TYPE_CHECKING:
     from wingbeat.case import Case
@@ -142,13 +143,10 @@ def secant_newton(
     for _ in range(steps):
         if _largest(r) <= tol:
             break
-        s = np.linalg.solve(J, -r)
-        for _ in range(halvings + 1):
-            rq = residual(p + s)
-            if _largest(rq) < _largest(r):
-                break
-            s = 0.5 * s
-        else:
+        s, rq, lowered = halved_step(
+            residual, p, r, np.asarray(np.linalg.solve(J, -r), dtype=np.float64), halvings
+        )
+        if not lowered:
             J = fd_jacobian(residual, p, r, fd_step)
             continue
         J = J + np.outer(rq - r - J @ s, s) / (s @ s)

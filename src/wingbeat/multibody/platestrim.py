@@ -20,7 +20,7 @@ from wingbeat.multibody.bodystate import BodyState
 from wingbeat.multibody.fullmap import _ROWS, _UNKNOWN_Z, FullCoupledMap, trim_jacobian, trim_point
 from wingbeat.multibody.linearise import HoverTrim, Linearisation, scales, to_vector
 
-__all__ = ["PlatesTrim", "broyden", "newton", "trim_on_plates"]
+__all__ = ["PlatesTrim", "broyden", "halved_step", "newton", "trim_on_plates"]
 
 
 @dataclass(frozen=True)
@@ -82,6 +82,28 @@ def broyden(
     return history
 
 
+def halved_step(
+    residual: Callable[[FloatArray], FloatArray],
+    p: FloatArray,
+    r: FloatArray,
+    s: FloatArray,
+    halvings: int,
+    seen: list[tuple[FloatArray, FloatArray]] | None = None,
+) -> tuple[FloatArray, FloatArray, bool]:
+    """The step ``s`` from ``p`` (residual ``r``), halved up to ``halvings`` times while the
+    residual's largest component does not fall: ``(step, residual there, whether it fell)``,
+    the step the last one tried; ``seen`` collects every point tried and its residual."""
+    for k in range(halvings + 1):
+        rq = residual(p + s)
+        if seen is not None:
+            seen.append((p + s, rq))
+        if np.abs(rq).max() < np.abs(r).max():
+            return s, rq, True
+        if k < halvings:
+            s = 0.5 * s
+    return s, rq, False
+
+
 def newton(
     residual: Callable[[FloatArray], FloatArray],
     J: FloatArray,
@@ -114,14 +136,8 @@ def newton(
                 rj = residual(p + e)
                 history.append((p + e, rj))
                 J[:, j] = (rj - r) / fd_step
-        s = np.linalg.solve(J, -r)
-        for _ in range(halvings + 1):
-            q, rq = p + s, residual(p + s)
-            history.append((q, rq))
-            if np.abs(rq).max() < np.abs(r).max():
-                break
-            s = 0.5 * s
-        p, r = q, rq
+        s, rq, _ = halved_step(residual, p, r, np.linalg.solve(J, -r), halvings, history)
+        p, r = p + s, rq
         if on_step is not None:
             r = np.asarray(on_step(p), dtype=float)
             history.append((p, r))
