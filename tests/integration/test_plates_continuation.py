@@ -57,7 +57,7 @@ def mars():
     T = case.kinematics.period_s
     smap = StroboscopicMap(case, steps_per_cycle=SPC, added_inertia=True, latency_s=T)
     trim = trim_hover(smap)
-    return case, smap, trim, linearise(smap, trim)
+    return case, smap, trim, linearise(smap, trim, central=False)  # (the first Jacobian only)
 
 
 def test_the_plates_map_at_weight_zero_is_the_quasi_steady_map(mars):
