@@ -31,7 +31,7 @@ from wingbeat.liegroup import FloatArray
 from wingbeat.multibody.bodystate import BodyState
 from wingbeat.multibody.fullmap import _ROWS, _UNKNOWN_Z, FullCoupledMap, trim_jacobian, trim_point
 from wingbeat.multibody.linearise import LATERAL, HoverTrim, Linearisation, from_vector, scales, to_vector
-from wingbeat.multibody.platestrim import halved_step
+from wingbeat.multibody.platestrim import fd_jacobian, halved_step
 
 if TYPE_CHECKING:
     from wingbeat.case import Case
@@ -111,18 +111,6 @@ def in_plane(path: list[BodyState], ref: BodyState) -> list[BodyState]:
 
 def _largest(r: FloatArray) -> float:
     return float(np.abs(r).max())
-
-
-def fd_jacobian(
-    residual: Callable[[FloatArray], FloatArray], p: FloatArray, r: FloatArray, step: float
-) -> FloatArray:
-    """Forward differences of ``residual`` at ``p`` (``r = residual(p)``), one call per unknown."""
-    J = np.zeros((len(r), len(p)))
-    for j in range(len(p)):
-        e = np.zeros(len(p))
-        e[j] = step
-        J[:, j] = (residual(p + e) - r) / step
-    return J
 
 
 def secant_newton(

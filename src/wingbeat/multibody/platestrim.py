@@ -20,7 +20,7 @@ from wingbeat.multibody.bodystate import BodyState
 from wingbeat.multibody.fullmap import _ROWS, _UNKNOWN_Z, FullCoupledMap, trim_jacobian, trim_point
 from wingbeat.multibody.linearise import HoverTrim, Linearisation, scales, to_vector
 
-__all__ = ["PlatesTrim", "broyden", "halved_step", "newton", "trim_on_plates"]
+__all__ = ["PlatesTrim", "broyden", "fd_jacobian", "halved_step", "newton", "trim_on_plates"]
 
 
 @dataclass(frozen=True)
@@ -82,6 +82,18 @@ def broyden(
     return history
 
 
+def fd_jacobian(
+    residual: Callable[[FloatArray], FloatArray], p: FloatArray, r: FloatArray, step: float
+) -> FloatArray:
+    """Forward differences of ``residual`` at ``p`` (``r = residual(p)``), one call per unknown."""
+    J = np.zeros((len(r), len(p)))
+    for j in range(len(p)):
+        e = np.zeros(len(p))
+        e[j] = step
+        J[:, j] = (residual(p + e) - r) / step
+    return J
+
+
 def halved_step(
     residual: Callable[[FloatArray], FloatArray],
     p: FloatArray,
@@ -126,16 +138,17 @@ def newton(
     p, r = np.zeros(len(r0)), np.asarray(r0, dtype=float)
     J = np.array(J, dtype=float)
     history = [(p, r)]
+
+    def recorded(q: FloatArray) -> FloatArray:
+        rq = residual(q)
+        history.append((q, rq))
+        return rq
+
     for it in range(iterations):
         if np.abs(r).max() <= tol:
             break
         if it > 0:
-            for j in range(len(p)):
-                e = np.zeros(len(p))
-                e[j] = fd_step
-                rj = residual(p + e)
-                history.append((p + e, rj))
-                J[:, j] = (rj - r) / fd_step
+            J = fd_jacobian(recorded, p, r, fd_step)
         s, rq, _ = halved_step(residual, p, r, np.linalg.solve(J, -r), halvings, history)
         p, r = p + s, rq
         if on_step is not None:
