@@ -2,7 +2,7 @@
 
     python scripts/mars_plates_hover.py [STEPS_PER_CYCLE] [OUT_DIR] [--wingbeats N] [--tethered W]
         [--open M] [--case NAME] [--lateral-from-qs] [--seed U1,...,U6 [--seed-weight W]]
-        [--latencies-ms L1,L2,L3,L4] [--blend B]
+        [--latencies-ms L1,L2,L3,L4] [--blend B] [--memory]
 
 Each step is saved to ``OUT_DIR`` as it finishes and read back, not rerun:
 
@@ -27,6 +27,11 @@ Each step is saved to ``OUT_DIR`` as it finishes and read back, not rerun:
    and the largest position and attitude errors from the trim at the wingbeat starts and on
    every step.
 4. ``open.json``: the same start without a controller for M wingbeats (``--open 0``: skip).
+
+``--memory``: the design on the map with the wake's memory instead
+(:func:`wingbeat.multibody.wakememory.identify_memory`: 13 released flights beside the
+unperturbed one, saved in ``memory.npz``, the map's 24 modes in ``memory.json``), flown as
+``hover_memory``.
 """
 
 from __future__ import annotations
@@ -35,6 +40,7 @@ import json
 import math
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -58,6 +64,7 @@ from wingbeat.multibody.linearise import (
     trim_hover,
     with_lateral,
 )
+from wingbeat.multibody.wakememory import identify_memory
 
 
 def _save_partial(ct: ContinuedTrim, out: Path) -> None:
@@ -171,6 +178,43 @@ RESUMES = 3
 LATENCY: tuple[float, ...] | None = None
 BLEND = 0.5
 
+#: ``--memory``: design on the map with the wake's memory (:func:`_memory`)
+MEMORY = False
+
+
+def _memory(case, spc, W, out, lin: Linearisation, path, substeps) -> Linearisation:
+    """The map with the wake's memory at the trim (``memory.npz``; measured once, read back)."""
+    f = out / "memory.npz"
+    if not f.exists():
+        loop = ClosedLoopFlight(
+            case,
+            None,
+            latency_s=lin.latency_s,
+            blend_fraction=BLEND,
+            steps_per_cycle=spc,
+            aero="full-coupled",
+        )
+        loop.substeps = list(substeps)
+        wall = time.perf_counter()
+        mem = identify_memory(loop, lin, W, path, progress=lambda m: print("memory:", m, flush=True))
+        save_npz_atomic(f, {k: getattr(mem, k) for k in ("A", "P", "Q", "M", "N")})
+        info = {"modes": mem.summary()["modes"], "wall_s": time.perf_counter() - wall}
+        write_text_atomic(out / "memory.json", json.dumps(info, indent=1))
+    a = np.load(f)
+    return Linearisation(
+        a["A"],
+        a["P"],
+        a["Q"],
+        lin.period_s,
+        lin.latency_s,
+        lin.trim,
+        lin.step_scale,
+        lin.offset,
+        lin.scales,
+        a["M"],
+        a["N"],
+    )
+
 
 def _design(case, spc, W, out, trim, path, substeps, qs_lin) -> tuple[Linearisation, np.ndarray]:
     f = out / "design.npz"
@@ -193,8 +237,11 @@ def _design(case, spc, W, out, trim, path, substeps, qs_lin) -> tuple[Linearisat
             "wall_s": time.perf_counter() - wall,
         }
         write_text_atomic(out / "design.json", json.dumps(info, indent=1))
+    lin = replace(lin, scales=qs_lin.scales)
+    if MEMORY:
+        lin = _memory(case, spc, W, out, lin, path, substeps)
     # the plates' own blocks (their cross terms, zero by the symmetry, dropped), or the QS lateral
-    design = with_lateral(lin, qs_lin if LATERAL_FROM_QS else lin)
+    design = lin if MEMORY else with_lateral(lin, qs_lin if LATERAL_FROM_QS else lin)
     K = design_lqr(
         design, case.morphology.wing_length_m, weighting=LQRWeighting.HOVER, integral_wingbeats=5.0
     )
@@ -262,9 +309,10 @@ def main() -> None:
             "--blend": "0.5",
         },
     )
-    global LATERAL_FROM_QS, LATENCY, BLEND
+    global LATERAL_FROM_QS, LATENCY, BLEND, MEMORY
     LATERAL_FROM_QS = "--lateral-from-qs" in sys.argv
-    it = iter(a for a in sys.argv[1:] if a != "--lateral-from-qs")
+    MEMORY = "--memory" in sys.argv
+    it = iter(a for a in sys.argv[1:] if a not in ("--lateral-from-qs", "--memory"))
     for a in it:
         if a in opts:
             opts[a] = next(it)
@@ -286,7 +334,8 @@ def main() -> None:
     trim, path, substeps = _trim(case, spc, W, out, qs_lin, seed, float(opts["--seed-weight"]))
     print("plates' trim inputs", trim.inputs.tolist(), "residual", trim.residual, flush=True)
     design, K = _design(case, spc, W, out, trim, path, substeps, qs_lin)
-    runs = {"hover": (_logged(LQRController(K, design), trim, R), n)} | ({"open": (None, m)} if m else {})
+    hover = "hover_memory" if MEMORY else "hover"
+    runs = {hover: (_logged(LQRController(K, design), trim, R), n)} | ({"open": (None, m)} if m else {})
     for label, (ctl, cycles) in runs.items():
         if (out / f"{label}.json").exists():
             continue

@@ -120,19 +120,24 @@ def augmented_system(lin: Linearisation, integral: bool = False) -> tuple[FloatA
     phi T``, so ``z_{k+1} = A z_k + P du_{k-m-1} + Q du_{k-m}`` (P, Q taken at phase phi);
     ``w_{k+1} = w_k + C z_k`` (C picks x, y, z, yaw). With a latency per input each input's
     columns of P and Q sit at its own delay ``m_c``; the register is as long as the longest.
+    With the wake's memory (``lin.M``, ``lin.N``, :mod:`.wakememory`) the state also carries
+    ``z_{k-1}`` after ``z_k``, and ``z_{k+1}`` gains ``M z_{k-1} + N du_{k-m-2}``.
     """
-    d = lin.delay_wingbeats + 1
-    n = 12 + d * _NU
+    nz = 12 if lin.M is None else 24
+    d = lin.register_blocks
+    n = nz + d * _NU
     Aa = np.zeros((n, n))
     Ba = np.zeros((n, _NU))
-    Aa[:12, :12] = lin.A
-    for c, m in enumerate(lin.delays):  # input c issued m_c (+1) wingbeats ago: register block m_c (-1)
-        Aa[:12, 12 + m * _NU + c] = lin.P[:, c]
-        if m == 0:
-            Ba[:12, c] = lin.Q[:, c]
-        else:
-            Aa[:12, 12 + (m - 1) * _NU + c] = lin.Q[:, c]
-    reg = [slice(12 + i * _NU, 12 + (i + 1) * _NU) for i in range(d)]
+    Aa[:nz, :nz] = lin.state_matrix()
+    lags = [(lin.Q, 0), (lin.P, 1)] + ([] if lin.N is None else [(lin.N, 2)])
+    for c, m in enumerate(lin.delays):  # input c issued `lag` wingbeats ago: register block lag - 1
+        for mat, j in lags:
+            lag = int(m) + j
+            if lag == 0:
+                Ba[:12, c] = mat[:, c]
+            else:
+                Aa[:12, nz + (lag - 1) * _NU + c] = mat[:, c]
+    reg = [slice(nz + i * _NU, nz + (i + 1) * _NU) for i in range(d)]
     Ba[reg[0]] = np.eye(_NU)
     for i in range(1, d):
         Aa[reg[i], reg[i - 1]] = np.eye(_NU)
@@ -148,7 +153,7 @@ def augmented_system(lin: Linearisation, integral: bool = False) -> tuple[FloatA
 
 def _has_integral(lin: Linearisation, K: FloatArray) -> bool:
     """Whether the gain ``K`` acts on the integral states too (its width tells)."""
-    base = 12 + (lin.delay_wingbeats + 1) * _NU
+    base = (12 if lin.M is None else 24) + lin.register_blocks * _NU
     if K.shape[1] not in (12, base, base + len(INTEGRATED)):
         raise InputError(
             "K",
@@ -280,7 +285,9 @@ def design_lqr(
 class LQRController:
     """``du_k = -K (z_k, du_{k-1}, ..., du_{k-m-1}[, w_k])`` about the trim of ``lin``; it
     remembers the inputs it issued (after the limit), which are still on their way through the
-    latency, and, if ``K`` has integral action, the sums ``w_k`` of the x, y, z and yaw errors."""
+    latency, and, if ``K`` has integral action, the sums ``w_k`` of the x, y, z and yaw errors.
+    On a map with the wake's memory (``lin.M``) it also remembers the last sample's ``z``, and
+    the state is :func:`augmented_system`'s ``(z_k, z_{k-1}, du_{k-1}, ..., du_{k-m-2}[, w_k])``."""
 
     K: FloatArray
     lin: Linearisation
@@ -289,28 +296,36 @@ class LQRController:
 
     def __post_init__(self) -> None:
         self.trim: HoverTrim = self.lin.trim
-        self.register = np.zeros((self.lin.delay_wingbeats + 1) * _NU)
+        self.register = np.zeros(self.lin.register_blocks * _NU)
+        self.last: FloatArray | None = None if self.lin.M is None else np.zeros(12)
         self.sums: FloatArray | None = np.zeros(len(INTEGRATED)) if _has_integral(self.lin, self.K) else None
 
     def __call__(self, state: BodyState) -> FloatArray:
         z = to_vector(state, self.trim.body) - to_vector(self.trim.body, self.trim.body)
-        xa = np.concatenate([z, self.register] + ([] if self.sums is None else [self.sums]))
-        du = _limit(-(self.K @ xa), self.limit_rad)
+        parts = [z] + ([] if self.last is None else [self.last]) + [self.register]
+        xa = np.concatenate(parts + ([] if self.sums is None else [self.sums]))
+        du = _limit(-(self.K @ xa[: self.K.shape[1]]), self.limit_rad)
         self.register = np.concatenate([du, self.register[:-_NU]])
+        if self.last is not None:
+            self.last = z
         if self.sums is not None:
             self.sums = self.sums + z[list(INTEGRATED)]
         u: FloatArray = self.trim.inputs + du
         return u
 
     def state(self) -> dict[str, FloatArray]:
-        """The register of issued inputs and the error sums (for :mod:`.loopcheckpoint`)."""
-        return {"register": self.register.copy()} | ({} if self.sums is None else {"sums": self.sums.copy()})
+        """The register of issued inputs, the error sums and the last sample's state (for
+        :mod:`.loopcheckpoint`)."""
+        out = {"register": self.register.copy()} | ({} if self.sums is None else {"sums": self.sums.copy()})
+        return out | ({} if self.last is None else {"last": self.last.copy()})
 
     def restore(self, state: dict[str, FloatArray]) -> None:
         """Take :meth:`state` back."""
         self.register = np.array(state["register"], dtype=float)
         if self.sums is not None:
             self.sums = np.array(state["sums"], dtype=float)
+        if self.last is not None:
+            self.last = np.array(state["last"], dtype=float)
 
     def memory(self) -> dict[str, float]:
         """The issued input deviations still in the pipeline (rad), newest first, and the error

@@ -195,6 +195,10 @@ class Linearisation:
         difference over a wingbeat when the map is not the one trimmed (:mod:`.fullmap`)
     scales : (12,) or None, the scale of each component (:func:`scales`), in which the modes'
         eigenvectors and condition numbers are taken (None: the SI units of ``z``)
+    M : (12, 12) or None; N : (12, 4) or None
+        The wake's memory of the wingbeat before (:mod:`.wakememory`): ``z_{k+1}`` gains ``M
+        z_{k-1}`` and, for an input of delay ``m``, ``N du_{k-m-2}`` (``P`` then also carries
+        the wake's memory of ``du_{k-m-1}``). None: the map is one of the body state alone.
     """
 
     A: FloatArray
@@ -206,6 +210,8 @@ class Linearisation:
     step_scale: float
     offset: FloatArray | None = None
     scales: FloatArray | None = None
+    M: FloatArray | None = None
+    N: FloatArray | None = None
 
     @property
     def B(self) -> FloatArray:
@@ -224,17 +230,35 @@ class Linearisation:
         """Whole wingbeats of the longest latency (the pipeline an LQR keeps, :attr:`delays`)."""
         return int(self.delays.max())
 
+    @property
+    def register_blocks(self) -> int:
+        """Past inputs an LQR keeps: the longest latency's whole wingbeats plus one (plus one
+        more with the wake's memory of the inputs, :attr:`N`)."""
+        return self.delay_wingbeats + (1 if self.N is None else 2)
+
+    def state_matrix(self) -> FloatArray:
+        """``A``, or with the wake's memory the companion ``[[A, M], [I, 0]]`` of ``(z_k, z_{k-1})``."""
+        if self.M is None:
+            return self.A
+        out: FloatArray = np.block([[self.A, self.M], [np.eye(12), np.zeros((12, 12))]])
+        return out
+
     def modes(self) -> list[Mode]:
-        """The modes, most unstable first."""
+        """The modes, most unstable first (with the wake's memory: the 24 of
+        :meth:`state_matrix`, each vector's ``z_k`` part)."""
+        As = self.state_matrix()
         d = np.ones(12) if self.scales is None else np.asarray(self.scales, dtype=float)
-        mu, left, vec = scipy.linalg.eig(self.A * d[None, :] / d[:, None], left=True)
+        d = np.tile(d, As.shape[0] // 12)
+        mu, left, vec = scipy.linalg.eig(As * d[None, :] / d[:, None], left=True)
         out = []
         for k in np.argsort(-np.abs(mu)):
             m = complex(mu[k])
+            if abs(m) < 1e-12:  # (the companion's: a z_{k-1} component nothing remembers)
+                continue
             lam = complex(np.log(m)) / self.period_s
             x, y = vec[:, k], left[:, k]
             cond = float(np.linalg.norm(x) * np.linalg.norm(y) / abs(np.vdot(y, x)))
-            v = x / x[np.argmax(np.abs(x))]
+            v = x[:12] / x[np.argmax(np.abs(x[:12]))]
             lon = np.linalg.norm(v[list(LONGITUDINAL)])
             lat = np.linalg.norm(v[list(LATERAL)])
             neutral = abs(m - 1) < 1e-6
