@@ -2,7 +2,7 @@
 
     python scripts/mars_plates_hover.py [STEPS_PER_CYCLE] [OUT_DIR] [--wingbeats N] [--tethered W]
         [--open M] [--case NAME] [--lateral-from-qs] [--seed U1,...,U6 [--seed-weight W]]
-        [--latencies-ms L1,L2,L3,L4] [--blend B] [--memory]
+        [--latencies-ms L1,L2,L3,L4] [--blend B] [--memory [--memory-wingbeats L] [--lateral-step S]]
 
 Each step is saved to ``OUT_DIR`` as it finishes and read back, not rerun:
 
@@ -29,9 +29,10 @@ Each step is saved to ``OUT_DIR`` as it finishes and read back, not rerun:
 4. ``open.json``: the same start without a controller for M wingbeats (``--open 0``: skip).
 
 ``--memory``: the design on the map with the wake's memory instead
-(:func:`wingbeat.multibody.wakememory.identify_memory`: 13 released flights beside the
-unperturbed one, saved in ``memory.npz``, the map's 24 modes in ``memory.json``), flown as
-``hover_memory``.
+(:func:`wingbeat.multibody.wakememory.identify_memory`: 26 released flights, central
+differences of 3e-4 of the scales, ``--lateral-step`` (default the same) for the lateral
+components and inputs, a memory of ``--memory-wingbeats`` (default 1) wingbeats; saved in
+``memory.npz``, the map's modes in ``memory.json``), flown as ``hover_memory``.
 """
 
 from __future__ import annotations
@@ -178,8 +179,11 @@ RESUMES = 3
 LATENCY: tuple[float, ...] | None = None
 BLEND = 0.5
 
-#: ``--memory``: design on the map with the wake's memory (:func:`_memory`)
+#: ``--memory``: design on the map with the wake's memory (:func:`_memory`), of that many
+#: wingbeats (``--memory-wingbeats``), the lateral steps ``--lateral-step``
 MEMORY = False
+MEMORY_WINGBEATS = 1
+LATERAL_STEP = 3e-4
 
 
 def _memory(case, spc, W, out, lin: Linearisation, path, substeps) -> Linearisation:
@@ -196,7 +200,16 @@ def _memory(case, spc, W, out, lin: Linearisation, path, substeps) -> Linearisat
         )
         loop.substeps = list(substeps)
         wall = time.perf_counter()
-        mem = identify_memory(loop, lin, W, path, progress=lambda m: print("memory:", m, flush=True))
+        mem = identify_memory(
+            loop,
+            lin,
+            W,
+            path,
+            3e-4,
+            progress=lambda m: print("memory:", m, flush=True),
+            wingbeats=MEMORY_WINGBEATS,
+            lateral_step_scale=LATERAL_STEP,
+        )
         save_npz_atomic(f, {k: getattr(mem, k) for k in ("A", "P", "Q", "M", "N")})
         info = {"modes": mem.summary()["modes"], "wall_s": time.perf_counter() - wall}
         write_text_atomic(out / "memory.json", json.dumps(info, indent=1))
@@ -307,9 +320,11 @@ def main() -> None:
             "--seed-weight": "1",
             "--latencies-ms": "",
             "--blend": "0.5",
+            "--memory-wingbeats": "1",
+            "--lateral-step": "3e-4",
         },
     )
-    global LATERAL_FROM_QS, LATENCY, BLEND, MEMORY
+    global LATERAL_FROM_QS, LATENCY, BLEND, MEMORY, MEMORY_WINGBEATS, LATERAL_STEP
     LATERAL_FROM_QS = "--lateral-from-qs" in sys.argv
     MEMORY = "--memory" in sys.argv
     it = iter(a for a in sys.argv[1:] if a not in ("--lateral-from-qs", "--memory"))
@@ -322,6 +337,7 @@ def main() -> None:
     if opts["--latencies-ms"]:
         LATENCY = tuple(1e-3 * float(v) for v in opts["--latencies-ms"].split(","))
     BLEND = float(opts["--blend"])
+    MEMORY_WINGBEATS, LATERAL_STEP = int(opts["--memory-wingbeats"]), float(opts["--lateral-step"])
     spc = int(args[0]) if args else 50
     out = Path(args[1]) if len(args) > 1 else Path("mars_plates_hover")
     out.mkdir(parents=True, exist_ok=True)

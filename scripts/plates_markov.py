@@ -20,7 +20,7 @@ prediction ``A dz_k`` against the flight's ``dz_{k+1}``. The first wingbeat is t
 (it should agree to the linearisation's error); a miss in the later ones is the wake's memory.
 Two amplitudes show the misses are linear, not the perturbation's nonlinear rest.
 
-``--memory``: also the prediction of the map with the wake's memory, ``A dz_k + M dz_{k-1}``
+``--memory``: also the prediction of the map with the wake's memory, ``A dz_k + sum_l M_l dz_{k-l}``
 (``DIR/memory.npz`` of ``scripts/mars_plates_hover.py --memory``, identified on unit
 perturbations of each component at 1e-3 of the scales: the eigenvector's run here is an
 independent check of it), its miss as ``miss_memory``.
@@ -96,7 +96,14 @@ def check(fl, trim, A, d, path, W, n, amplitudes, M=None) -> dict[str, object]:
         for k in range(n):
             pred = (A * d[None, :] / d[:, None]) @ dz[k]
             if M is not None:
-                mem = pred + ((M * d[None, :] / d[:, None]) @ dz[k - 1] if k else 0.0)
+                mem = pred + sum(
+                    (
+                        (Ml * d[None, :] / d[:, None]) @ dz[k - 1 - i]
+                        for i, Ml in enumerate(M)
+                        if k - 1 - i >= 0
+                    ),
+                    np.zeros(12),
+                )
                 extra = {
                     "miss_memory": float(np.linalg.norm(dz[k + 1] - mem) / np.linalg.norm(dz[k + 1])),
                     "predicted_growth_memory": float(np.linalg.norm(mem) / np.linalg.norm(dz[k])),

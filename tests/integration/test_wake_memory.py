@@ -1,13 +1,13 @@
 """The map with the wake's memory (wingbeat.multibody.wakememory, issue 16).
 
-(a) the augmented system with the memory is the second-order recurrence written out by hand,
+(a) the augmented system with a memory of two wingbeats is the recurrence written out by hand,
     latencies of 0 to 2 wingbeats; (b) on a plant with memory, the design that knows it holds
     the plant and the first-order design of the same plant's one-wingbeat response does not,
     and :class:`LQRController` flies the designed loop (through body states) as its linear
     model predicts; (c) :func:`identify_memory` on the coupled quasi-steady plant, which has no
     wake: its memory is zero within the differences' error and its A, P, Q are the central
-    differences of :func:`linearise` (an independent path: the map, not released flights). The
-    plates' memory is measured by scripts/plates_markov.py and scripts/mars_plates_hover.py
+    differences of :func:`linearise` (an independent path: the map, not released flights); (d)
+    the controller's memory of its last samples survives a checkpoint. The plates' memory is measured by scripts/plates_markov.py and scripts/mars_plates_hover.py
     --memory (docs/flight_control.md), not here: their runs take minutes.
 """
 
@@ -45,35 +45,37 @@ _LEVEL = BodyState(0, 0.0, np.zeros(3), np.eye(3), np.zeros(3), np.zeros(3))
 def _synthetic(rng, lat, memory=True):
     A = 0.3 * rng.standard_normal((12, 12))
     P, Q = rng.standard_normal((12, 4)), rng.standard_normal((12, 4))
-    M, N = (0.2 * rng.standard_normal((12, 12)), rng.standard_normal((12, 4))) if memory else (None, None)
+    M, N = (
+        (0.2 * rng.standard_normal((2, 12, 12)), rng.standard_normal((2, 12, 4))) if memory else (None, None)
+    )
     trim = HoverTrim(None, np.zeros(4), 0.0, 0)  # type: ignore[arg-type]
     return Linearisation(A, P, Q, T, lat, trim, 1e-4, M=M, N=N)
 
 
 def test_augmented_system_with_memory_is_the_recurrence_written_out():
-    """``z_{k+1} = A z_k + M z_{k-1} + sum_c Q_c du_{k-m_c} + P_c du_{k-m_c-1} + N_c
-    du_{k-m_c-2}`` by hand, delays 2, 0, 1, 1, against the augmented system."""
+    """``z_{k+1} = A z_k + sum_l M_l z_{k-l} + sum_c Q_c du_{k-m_c} + P_c du_{k-m_c-1} +
+    sum_l N_lc du_{k-m_c-1-l}`` by hand, memory of L = 2 wingbeats, delays 2, 0, 1, 1, against
+    the augmented system."""
     rng = np.random.default_rng(17)
     lin = _synthetic(rng, (2.3 * T, 0.2 * T, 1.0 * T, 1.6 * T))
     m = [2, 0, 1, 1]
-    assert lin.register_blocks == 4
+    assert lin.register_blocks == 5 and lin.memory_wingbeats == 2
     Aa, Ba = augmented_system(lin)
-    assert Aa.shape == (24 + 16, 24 + 16)
+    assert Aa.shape == (36 + 20, 36 + 20)
     du = rng.standard_normal((12, 4))
     x = np.zeros(Aa.shape[0])
-    z, zp = np.zeros(12), np.zeros(12)
+    zs = [np.zeros(12)] * 3  # z_k, z_{k-1}, z_{k-2}
     issued = lambda j: du[j] if j >= 0 else np.zeros(4)
     for k in range(len(du)):
         x = Aa @ x + Ba @ du[k]
         inputs = sum(
             lin.Q[:, c] * issued(k - m[c])[c]
             + lin.P[:, c] * issued(k - m[c] - 1)[c]
-            + lin.N[:, c] * issued(k - m[c] - 2)[c]
+            + sum(lin.N[l - 1][:, c] * issued(k - m[c] - 1 - l)[c] for l in (1, 2))
             for c in range(4)
         )
-        z, zp = lin.A @ z + lin.M @ zp + inputs, z
-        np.testing.assert_allclose(x[:12], z, rtol=1e-12, atol=1e-12)
-        np.testing.assert_allclose(x[12:24], zp, rtol=1e-12, atol=1e-12)
+        zs = [lin.A @ zs[0] + lin.M[0] @ zs[1] + lin.M[1] @ zs[2] + inputs, zs[0], zs[1]]
+        np.testing.assert_allclose(x[:36], np.concatenate(zs), rtol=1e-12, atol=1e-12)
 
 
 def _plant_with_memory():
@@ -84,15 +86,15 @@ def _plant_with_memory():
     A[9, 9] = 4.0
     A[3, 9] = T  # roll integrates the roll rate
     A[3, 3] = 1.0
-    M = np.zeros((12, 12))
-    M[9, 9] = -2.5
+    M = np.zeros((1, 12, 12))
+    M[0, 9, 9] = -2.5
     P, Q = np.zeros((12, 4)), np.zeros((12, 4))
     Q[9, 1], P[9, 1] = 20.0, 30.0  # the roll input acts within its wingbeat and after
     for c in (0, 2, 3):  # the other inputs on their own damped components
         Q[(4, 5, 2)[(0, 2, 3).index(c)], c] = 0.1
     trim = HoverTrim(_LEVEL, np.zeros(4), 0.0, 0)
     lat = (0.25 * T,) * 4
-    return Linearisation(A, P, Q, T, lat, trim, 1e-4, M=M, N=np.zeros((12, 4)))
+    return Linearisation(A, P, Q, T, lat, trim, 1e-4, M=M, N=np.zeros((1, 12, 4)))
 
 
 def test_a_design_that_knows_the_memory_holds_the_plant_and_the_first_order_one_does_not():
@@ -121,7 +123,7 @@ def test_a_design_that_knows_the_memory_holds_the_plant_and_the_first_order_one_
     for _ in range(30):
         du = ctl(from_vector(z, _LEVEL)) - plant.trim.inputs
         x = (Aa - Ba @ K) @ x
-        z, zp, du_prev = plant.A @ z + plant.M @ zp + plant.Q @ du + plant.P @ du_prev, z, du
+        z, zp, du_prev = plant.A @ z + plant.M[0] @ zp + plant.Q @ du + plant.P @ du_prev, z, du
         np.testing.assert_allclose(z, x[:12], rtol=1e-9, atol=1e-15)
     assert abs(z[9]) < 1e-3 * 1e-3 / T
 
@@ -134,23 +136,49 @@ def qs():
 
 
 def test_identified_memory_of_the_quasi_steady_plant_is_zero(qs):
-    """The QS loads have no memory: M and N vanish against A and P, and A, P, Q are the map's
-    central differences (all within 2e-3 of the largest entry; measured 6e-5 to 3e-4, the
-    second-order rest of forward differences of 1e-3 of the scales). On the Mars plates M is
-    of the size of A's lateral block (docs)."""
+    """The QS loads have no memory: M and N (two wingbeats back) vanish against A and P, and A,
+    P, Q are the map's central differences (all within 2e-3 of the largest entry; measured 2e-6
+    to 3e-5 with a memory of one wingbeat: the third-order rest of central differences). On the
+    Mars plates the memory's rate columns are several times A's (docs)."""
     smap, trim, lin = qs
     loop = ClosedLoopFlight(
         CASE, None, latency_s=(10e-3, 5e-3, T, T), blend_fraction=0.15, steps_per_cycle=SPC
     )
     path = loop.orbit(trim.start())
-    mem = identify_memory(loop, lin, 1, path)
+    mem = identify_memory(loop, lin, 1, path, wingbeats=2, lateral_step_scale=3e-4)
+    assert mem.M.shape == (2, 12, 12) and mem.N.shape == (2, 12, 4)
     d = scales(smap)
-    As, Ms = (X * d[None, :] / d[:, None] for X in (mem.A, mem.M))
+    As, Ms = (X * d[None, :] / d[:, None] for X in (mem.A, mem.M[0]))
     assert np.abs(Ms).max() < 2e-3 * np.abs(As).max()
-    assert np.abs(mem.N / d[:, None]).max() < 2e-3 * np.abs(mem.P / d[:, None]).max()
+    assert np.abs(mem.M[1] * d[None, :] / d[:, None]).max() < 2e-3 * np.abs(As).max()
+    assert np.abs(mem.N / d[None, :, None]).max() < 2e-3 * np.abs(mem.P / d[:, None]).max()
     np.testing.assert_allclose(As, lin.A * d[None, :] / d[:, None], atol=2e-3 * np.abs(As).max())
     for X, Y in ((mem.P, lin.P), (mem.Q, lin.Q)):
         np.testing.assert_allclose(X / d[:, None], Y / d[:, None], atol=2e-3 * np.abs(Y / d[:, None]).max())
     assert loop.controller is None
     with pytest.raises(InputError, match="loop.latency_s"):
         identify_memory(ClosedLoopFlight(CASE, None, latency_s=T, steps_per_cycle=SPC), lin, 1, path)
+
+
+def test_controller_state_carries_the_last_sample_across_a_checkpoint():
+    """state() then restore() into a fresh controller: the same inputs after, bit for bit (the
+    last sample's z is part of the memory a checkpoint keeps)."""
+    plant = _plant_with_memory()
+    w = {
+        "position_m": 1.0,
+        "attitude_rad": 0.05,
+        "velocity_m_s": 1.0,
+        "rate_rad_s": 1.0 / T,
+        "input_rad": 0.3,
+    }
+    K = design_lqr(plant, 1.0, weights=w)
+    rng = np.random.default_rng(3)
+    zs = [1e-3 * rng.standard_normal(12) for _ in range(6)]
+    a = LQRController(K, plant)
+    for z in zs[:3]:
+        a(from_vector(z, _LEVEL))
+    b = LQRController(K, plant)
+    b.restore(a.state())
+    assert set(a.state()) == {"register", "last"}
+    for z in zs[3:]:
+        assert np.array_equal(a(from_vector(z, _LEVEL)), b(from_vector(z, _LEVEL)))

@@ -120,16 +120,17 @@ def augmented_system(lin: Linearisation, integral: bool = False) -> tuple[FloatA
     phi T``, so ``z_{k+1} = A z_k + P du_{k-m-1} + Q du_{k-m}`` (P, Q taken at phase phi);
     ``w_{k+1} = w_k + C z_k`` (C picks x, y, z, yaw). With a latency per input each input's
     columns of P and Q sit at its own delay ``m_c``; the register is as long as the longest.
-    With the wake's memory (``lin.M``, ``lin.N``, :mod:`.wakememory`) the state also carries
-    ``z_{k-1}`` after ``z_k``, and ``z_{k+1}`` gains ``M z_{k-1} + N du_{k-m-2}``.
+    With the wake's memory of L wingbeats (``lin.M``, ``lin.N``, :mod:`.wakememory`) the state
+    also carries ``z_{k-1}, ..., z_{k-L}`` after ``z_k``, and ``z_{k+1}`` gains ``sum_l M_l
+    z_{k-l} + N_l du_{k-m-1-l}``.
     """
-    nz = 12 if lin.M is None else 24
+    nz = 12 * (lin.memory_wingbeats + 1)
     d = lin.register_blocks
     n = nz + d * _NU
     Aa = np.zeros((n, n))
     Ba = np.zeros((n, _NU))
     Aa[:nz, :nz] = lin.state_matrix()
-    lags = [(lin.Q, 0), (lin.P, 1)] + ([] if lin.N is None else [(lin.N, 2)])
+    lags = [(lin.Q, 0), (lin.P, 1)] + ([] if lin.N is None else [(n, 1 + i) for i, n in enumerate(lin.N, 1)])
     for c, m in enumerate(lin.delays):  # input c issued `lag` wingbeats ago: register block lag - 1
         for mat, j in lags:
             lag = int(m) + j
@@ -153,7 +154,7 @@ def augmented_system(lin: Linearisation, integral: bool = False) -> tuple[FloatA
 
 def _has_integral(lin: Linearisation, K: FloatArray) -> bool:
     """Whether the gain ``K`` acts on the integral states too (its width tells)."""
-    base = (12 if lin.M is None else 24) + lin.register_blocks * _NU
+    base = 12 * (lin.memory_wingbeats + 1) + lin.register_blocks * _NU
     if K.shape[1] not in (12, base, base + len(INTEGRATED)):
         raise InputError(
             "K",
@@ -286,8 +287,9 @@ class LQRController:
     """``du_k = -K (z_k, du_{k-1}, ..., du_{k-m-1}[, w_k])`` about the trim of ``lin``; it
     remembers the inputs it issued (after the limit), which are still on their way through the
     latency, and, if ``K`` has integral action, the sums ``w_k`` of the x, y, z and yaw errors.
-    On a map with the wake's memory (``lin.M``) it also remembers the last sample's ``z``, and
-    the state is :func:`augmented_system`'s ``(z_k, z_{k-1}, du_{k-1}, ..., du_{k-m-2}[, w_k])``."""
+    On a map with the wake's memory of L wingbeats (``lin.M``) it also remembers the last L
+    samples' ``z``: the state is :func:`augmented_system`'s ``(z_k, z_{k-1}, ..., z_{k-L},
+    du_{k-1}, ..., du_{k-m-1-L}[, w_k])``."""
 
     K: FloatArray
     lin: Linearisation
@@ -297,7 +299,9 @@ class LQRController:
     def __post_init__(self) -> None:
         self.trim: HoverTrim = self.lin.trim
         self.register = np.zeros(self.lin.register_blocks * _NU)
-        self.last: FloatArray | None = None if self.lin.M is None else np.zeros(12)
+        self.last: FloatArray | None = (
+            None if self.lin.M is None else np.zeros(12 * self.lin.memory_wingbeats)
+        )
         self.sums: FloatArray | None = np.zeros(len(INTEGRATED)) if _has_integral(self.lin, self.K) else None
 
     def __call__(self, state: BodyState) -> FloatArray:
@@ -307,7 +311,7 @@ class LQRController:
         du = _limit(-(self.K @ xa[: self.K.shape[1]]), self.limit_rad)
         self.register = np.concatenate([du, self.register[:-_NU]])
         if self.last is not None:
-            self.last = z
+            self.last = np.concatenate([z, self.last[:-12]])
         if self.sums is not None:
             self.sums = self.sums + z[list(INTEGRATED)]
         u: FloatArray = self.trim.inputs + du

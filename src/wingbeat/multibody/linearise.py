@@ -195,10 +195,11 @@ class Linearisation:
         difference over a wingbeat when the map is not the one trimmed (:mod:`.fullmap`)
     scales : (12,) or None, the scale of each component (:func:`scales`), in which the modes'
         eigenvectors and condition numbers are taken (None: the SI units of ``z``)
-    M : (12, 12) or None; N : (12, 4) or None
-        The wake's memory of the wingbeat before (:mod:`.wakememory`): ``z_{k+1}`` gains ``M
-        z_{k-1}`` and, for an input of delay ``m``, ``N du_{k-m-2}`` (``P`` then also carries
-        the wake's memory of ``du_{k-m-1}``). None: the map is one of the body state alone.
+    M : (L, 12, 12) or None; N : (L, 12, 4) or None
+        The wake's memory of the L wingbeats before (:mod:`.wakememory`): ``z_{k+1}`` gains
+        ``sum_l M[l-1] z_{k-l}`` and, for an input of delay ``m``, ``sum_l N[l-1]
+        du_{k-m-1-l}`` (``P`` then also carries the wake's memory of ``du_{k-m-1}``). None:
+        the map is one of the body state alone.
     """
 
     A: FloatArray
@@ -231,20 +232,29 @@ class Linearisation:
         return int(self.delays.max())
 
     @property
+    def memory_wingbeats(self) -> int:
+        """L: the wingbeats the wake's memory reaches back (0 without it)."""
+        return 0 if self.M is None else len(self.M)
+
+    @property
     def register_blocks(self) -> int:
-        """Past inputs an LQR keeps: the longest latency's whole wingbeats plus one (plus one
+        """Past inputs an LQR keeps: the longest latency's whole wingbeats plus one (plus L
         more with the wake's memory of the inputs, :attr:`N`)."""
-        return self.delay_wingbeats + (1 if self.N is None else 2)
+        return self.delay_wingbeats + 1 + (0 if self.N is None else len(self.N))
 
     def state_matrix(self) -> FloatArray:
-        """``A``, or with the wake's memory the companion ``[[A, M], [I, 0]]`` of ``(z_k, z_{k-1})``."""
+        """``A``, or with the wake's memory the companion of ``(z_k, z_{k-1}, ..., z_{k-L})``:
+        ``[A, M_1, ..., M_L]`` on top, the identity shifting the rest down."""
         if self.M is None:
             return self.A
-        out: FloatArray = np.block([[self.A, self.M], [np.eye(12), np.zeros((12, 12))]])
+        L = len(self.M)
+        out: FloatArray = np.zeros((12 * (L + 1), 12 * (L + 1)))
+        out[:12] = np.hstack([self.A, *self.M])
+        out[12:, :-12] = np.eye(12 * L)
         return out
 
     def modes(self) -> list[Mode]:
-        """The modes, most unstable first (with the wake's memory: the 24 of
+        """The modes, most unstable first (with the wake's memory: the 12 (L + 1) of
         :meth:`state_matrix`, each vector's ``z_k`` part)."""
         As = self.state_matrix()
         d = np.ones(12) if self.scales is None else np.asarray(self.scales, dtype=float)
@@ -358,15 +368,27 @@ def with_lateral(lon: Linearisation, lat: Linearisation) -> Linearisation:
     """``lon``'s longitudinal block with ``lat``'s lateral one (its trim, latency and offset
     ``lon``'s): for the plates, whose lateral differences do not converge in the step (their
     wakes' merges part; docs/flight_control.md), with the quasi-steady map's lateral block. The
-    blocks decouple by the mirror symmetry of a hover, so the cross terms are zero."""
+    blocks decouple by the mirror symmetry of a hover, so the cross terms are zero; the wake's
+    memory (``M``, ``N``), where ``lon`` has it, is split the same way (``lat``'s, or zero)."""
     lo, la = list(LONGITUDINAL), list(LATERAL)
-    A = np.zeros((12, 12))
-    A[np.ix_(lo, lo)] = lon.A[np.ix_(lo, lo)]
-    A[np.ix_(la, la)] = lat.A[np.ix_(la, la)]
-    PQ = []
-    for f, q in ((lon.P, lat.P), (lon.Q, lat.Q)):
-        M = np.zeros((12, len(INPUTS)))
-        M[np.ix_(lo, [0, 3])] = f[np.ix_(lo, [0, 3])]
-        M[np.ix_(la, [1, 2])] = q[np.ix_(la, [1, 2])]
-        PQ.append(M)
-    return replace(lon, A=A, P=PQ[0], Q=PQ[1])
+
+    def states(a: FloatArray, b: FloatArray | None) -> FloatArray:
+        out = np.zeros((12, 12))
+        out[np.ix_(lo, lo)] = a[np.ix_(lo, lo)]
+        if b is not None:
+            out[np.ix_(la, la)] = b[np.ix_(la, la)]
+        return out
+
+    def inputs(a: FloatArray, b: FloatArray | None) -> FloatArray:
+        out = np.zeros((12, len(INPUTS)))
+        out[np.ix_(lo, [0, 3])] = a[np.ix_(lo, [0, 3])]
+        if b is not None:
+            out[np.ix_(la, [1, 2])] = b[np.ix_(la, [1, 2])]
+        return out
+
+    M = N = None
+    if lon.M is not None and lon.N is not None:
+        La, Na = (None, None) if lat.M is None or lat.N is None else (lat.M, lat.N)
+        M = np.array([states(a, None if La is None else La[i]) for i, a in enumerate(lon.M)])
+        N = np.array([inputs(a, None if Na is None else Na[i]) for i, a in enumerate(lon.N)])
+    return replace(lon, A=states(lon.A, lat.A), P=inputs(lon.P, lat.P), Q=inputs(lon.Q, lat.Q), M=M, N=N)

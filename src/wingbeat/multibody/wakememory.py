@@ -43,7 +43,7 @@ from wingbeat.errors import InputError
 from wingbeat.liegroup import FloatArray
 from wingbeat.multibody.closedloop import BodyState, ClosedLoopFlight
 from wingbeat.multibody.controlinputs import INPUTS, input_latencies
-from wingbeat.multibody.linearise import Linearisation, from_vector, to_vector
+from wingbeat.multibody.linearise import LATERAL, Linearisation, from_vector, to_vector, with_lateral
 
 __all__ = ["identify_memory"]
 
@@ -81,15 +81,24 @@ def identify_memory(
     path: Sequence[BodyState],
     step_scale: float = 1e-3,
     progress: Callable[[str], object] | None = None,
+    wingbeats: int = 1,
+    lateral_step_scale: float | None = None,
 ) -> Linearisation:
     """``lin`` with ``A``, ``P``, ``Q`` measured anew on released flights and the wake's memory
-    ``M``, ``N`` (module docstring): 9 state and 4 input runs beside the unperturbed one, each
-    the tether and ``max delay + 3`` free wingbeats.
+    ``M``, ``N`` of ``wingbeats`` (L) wingbeats back (module docstring), by central
+    differences: 9 state and 4 input perturbations, each flown both ways (26 runs of the tether
+    and ``max delay + L + 2`` free wingbeats). The lateral perturbations grow by up to 10 a
+    wingbeat, so their quadratic rest in a forward difference, which by the mirror symmetry
+    falls on the longitudinal rows, reaches the size of the memory itself (measured); central
+    differences cancel it, and ``lateral_step_scale`` (default ``step_scale``) keeps their
+    cubic rest small over the free wingbeats. The blocks that couple the longitudinal and
+    lateral parts, zero at first order by the symmetry, are set to zero
+    (:func:`~.linearise.with_lateral`).
 
     ``loop`` is the plant (``aero="full-coupled"``, the design's latency and blend, the
     plates' sub-steps set); its controller is replaced in each run and restored. ``path`` is the
     tether's (one wingbeat), ``lin`` the first-order map at the trim (its latency, trim and
-    scales are used; the scales must be set). The input steps are ``step_scale`` rad.
+    scales are used; the scales must be set). The input steps are the same numbers in rad.
     """
     if lin.scales is None:
         raise InputError("lin.scales", "identify_memory needs the linearisation's scales (set by linearise)")
@@ -97,54 +106,95 @@ def identify_memory(
         raise InputError("loop.latency_s", f"must be the design's {lin.latency_s!r}, got {loop.latency_s!r}")
     if int(tethered) != tethered or tethered < 1:
         raise InputError("tethered", f"must be an integer >= 1 wingbeats, got {tethered}")
+    if int(wingbeats) != wingbeats or not 1 <= wingbeats <= 8:
+        raise InputError("wingbeats", f"the memory must reach back 1 to 8 wingbeats, got {wingbeats}")
     d = np.asarray(lin.scales, dtype=float)
     delays = [int(m) for m in lin.delays]
-    n = max(delays) + 3
+    n = max(delays) + int(wingbeats) + 2
+    lat_step = step_scale if lateral_step_scale is None else lateral_step_scale
+    h = {j: (lat_step if j in LATERAL else step_scale) for j in range(12)}
+    hu = [lat_step if c in (1, 2) else step_scale for c in range(len(INPUTS))]
     saved = loop.controller
     say = progress or (lambda _msg: None)
+    trim = lin.trim
+
+    def both_ways(
+        start: Callable[[float], BodyState], pulse: Callable[[float], FloatArray]
+    ) -> list[FloatArray]:
+        pair = []
+        for sign in (1.0, -1.0):
+            loop.controller = _Pulse(np.asarray(trim.inputs, dtype=float), pulse(sign))
+            pair.append(_starts(loop, lin, start(sign), n, tethered, path))
+        return [(a - b) / 2 for a, b in zip(*pair, strict=True)]
+
+    z0 = to_vector(trim.body, trim.body)
     try:
-        loop.controller = None
-        base = _starts(loop, lin, lin.trim.body, n, tethered, path)
         runs = {}
         for j in _MOVED:
-            e = np.zeros(12)
-            e[j] = step_scale * d[j]
-            run = _starts(loop, lin, _at_rest(from_vector(base[0] + e, lin.trim.body)), n, tethered, path)
-            runs[j] = [r - b for r, b in zip(run, base, strict=True)]
+            e = h[j] * d[j] * np.eye(12)[j]
+            runs[j] = both_ways(_state_start(trim.body, z0, e), _no_pulse)
             say(f"state column {j} ({j - 2} of 9)")
         pulses = []
         for c in range(len(INPUTS)):
-            loop.controller = _Pulse(
-                np.asarray(lin.trim.inputs, dtype=float), step_scale * np.eye(len(INPUTS))[c]
-            )
-            run = _starts(loop, lin, lin.trim.body, n, tethered, path)
-            pulses.append([r - b for r, b in zip(run, base, strict=True)])
+            du = hu[c] * np.eye(len(INPUTS))[c]
+            pulses.append(both_ways(_state_start(trim.body, z0, np.zeros(12)), _pulse_of(du)))
             say(f"input pulse {c} ({INPUTS[c]})")
     finally:
         loop.controller = saved
-    return _assemble(lin, runs, pulses, step_scale, d, delays)
+    mats = _assemble(lin.A, runs, pulses, h, hu, d, delays, int(wingbeats))
+    one = replace(lin, A=mats["A"], P=mats["P"], Q=mats["Q"], M=mats["M"], N=mats["N"])
+    return with_lateral(one, one)
 
 
 def _assemble(
-    lin: Linearisation,
+    A0: FloatArray,
     runs: dict[int, list[FloatArray]],
     pulses: list[list[FloatArray]],
-    step_scale: float,
+    h: dict[int, float],
+    hu: list[float],
     d: FloatArray,
     delays: list[int],
-) -> Linearisation:
-    """The map's matrices from the runs' differences ``dz_k`` (module docstring)."""
-    A, M = lin.A.copy(), np.zeros((12, 12))
+    L: int,
+) -> dict[str, FloatArray]:
+    """The map's matrices from the runs' differences ``dz_k`` (module docstring): a state run
+    ``dz_{l+1} = A dz_l + sum_{i<=l} M_i dz_{l+1-i}``, a pulse on input c of delay m
+    ``dz_{m+1+j} = A dz_{m+j} + sum_{1<=i<j} M_i dz_{m+j-i} + B_j h`` (``B_0 = Q``, ``B_1 =
+    P``, ``B_{1+l} = N_l``)."""
+    A = A0.copy()
     for j, dz in runs.items():
-        A[:, j] = dz[1] / (step_scale * d[j])
-    for j, dz in runs.items():
-        M[:, j] = (dz[2] - A @ dz[1]) / (step_scale * d[j])
-    P, Q, N = (np.zeros((12, len(INPUTS))) for _ in range(3))
+        A[:, j] = dz[1] / (h[j] * d[j])
+    M = np.zeros((L, 12, 12))
+
+    def remembered(dz: list[FloatArray], k: int, upto: int) -> FloatArray:
+        """``A dz_{k-1} + sum_{1<=i<=upto} M_i dz_{k-1-i}`` (the model's part of ``dz_k``)."""
+        out: FloatArray = A @ dz[k - 1]
+        for i in range(1, upto + 1):
+            if k - 1 - i >= 0:
+                out = out + M[i - 1] @ dz[k - 1 - i]
+        return out
+
+    for lag in range(1, L + 1):
+        for j, dz in runs.items():
+            M[lag - 1][:, j] = (dz[lag + 1] - remembered(dz, lag + 1, lag - 1)) / (h[j] * d[j])
+    B = np.zeros((L + 2, 12, len(INPUTS)))
     for c, (dz, m) in enumerate(zip(pulses, delays, strict=True)):
-        Q[:, c] = dz[m + 1] / step_scale
-        P[:, c] = (dz[m + 2] - A @ dz[m + 1]) / step_scale
-        N[:, c] = (dz[m + 3] - A @ dz[m + 2] - M @ dz[m + 1]) / step_scale
-    return replace(lin, A=A, P=P, Q=Q, M=M, N=N)
+        B[0][:, c] = dz[m + 1] / hu[c]
+        for j in range(1, L + 2):
+            B[j][:, c] = (dz[m + 1 + j] - remembered(dz[m:], 1 + j, j - 1)) / hu[c]
+    return {"A": A, "M": M, "Q": B[0], "P": B[1], "N": B[2:]}
+
+
+def _state_start(ref: BodyState, z0: FloatArray, e: FloatArray) -> Callable[[float], BodyState]:
+    """sign -> the body at the release, ``z0 + sign e`` about ``ref``."""
+    return lambda sign: _at_rest(from_vector(z0 + sign * e, ref))
+
+
+def _pulse_of(du: FloatArray) -> Callable[[float], FloatArray]:
+    return lambda sign: sign * du
+
+
+def _no_pulse(sign: float) -> FloatArray:
+    return np.zeros(len(INPUTS))
 
 
 def _at_rest(b: BodyState) -> BodyState:
