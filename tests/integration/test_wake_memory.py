@@ -97,19 +97,22 @@ def _plant_with_memory():
     return Linearisation(A, P, Q, T, lat, trim, 1e-4, M=M, N=np.zeros((1, 12, 4)))
 
 
+#: Bryson's maxima of the synthetic plant's designs
+WEIGHTS = {
+    "position_m": 1.0,
+    "attitude_rad": 0.05,
+    "velocity_m_s": 1.0,
+    "rate_rad_s": 1.0 / T,
+    "input_rad": 0.3,
+}
+
+
 def test_a_design_that_knows_the_memory_holds_the_plant_and_the_first_order_one_does_not():
     plant = _plant_with_memory()
-    w = {
-        "position_m": 1.0,
-        "attitude_rad": 0.05,
-        "velocity_m_s": 1.0,
-        "rate_rad_s": 1.0 / T,
-        "input_rad": 0.3,
-    }
-    K = design_lqr(plant, 1.0, weights=w)
+    K = design_lqr(plant, 1.0, weights=WEIGHTS)
     assert np.abs(closed_loop_eigenvalues(plant, K)).max() < 1.0
     first = Linearisation(plant.A, plant.P, plant.Q, T, plant.latency_s, plant.trim, 1e-4)
-    K1 = design_lqr(first, 1.0, weights=w)
+    K1 = design_lqr(first, 1.0, weights=WEIGHTS)
     assert np.abs(closed_loop_eigenvalues(first, K1)).max() < 1.0  # (it holds its own model)
     Aa, Ba = augmented_system(plant)
     on_plant = np.zeros((4, Aa.shape[0]))
@@ -164,14 +167,7 @@ def test_controller_state_carries_the_last_sample_across_a_checkpoint():
     """state() then restore() into a fresh controller: the same inputs after, bit for bit (the
     last sample's z is part of the memory a checkpoint keeps)."""
     plant = _plant_with_memory()
-    w = {
-        "position_m": 1.0,
-        "attitude_rad": 0.05,
-        "velocity_m_s": 1.0,
-        "rate_rad_s": 1.0 / T,
-        "input_rad": 0.3,
-    }
-    K = design_lqr(plant, 1.0, weights=w)
+    K = design_lqr(plant, 1.0, weights=WEIGHTS)
     rng = np.random.default_rng(3)
     zs = [1e-3 * rng.standard_normal(12) for _ in range(6)]
     a = LQRController(K, plant)
