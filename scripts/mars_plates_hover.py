@@ -214,19 +214,7 @@ def _memory(case, spc, W, out, lin: Linearisation, path, substeps) -> Linearisat
         info = {"modes": mem.summary()["modes"], "wall_s": time.perf_counter() - wall}
         write_text_atomic(out / "memory.json", json.dumps(info, indent=1))
     a = np.load(f)
-    return Linearisation(
-        a["A"],
-        a["P"],
-        a["Q"],
-        lin.period_s,
-        lin.latency_s,
-        lin.trim,
-        lin.step_scale,
-        lin.offset,
-        lin.scales,
-        a["M"],
-        a["N"],
-    )
+    return replace(lin, A=a["A"], P=a["P"], Q=a["Q"], M=a["M"], N=a["N"])
 
 
 def _design(case, spc, W, out, trim, path, substeps, qs_lin) -> tuple[Linearisation, np.ndarray]:

@@ -318,7 +318,7 @@ class LQRController:
         return u
 
     def state(self) -> dict[str, FloatArray]:
-        """The register of issued inputs, the error sums and the last sample's state (for
+        """The register of issued inputs, the error sums and the last L samples' states (for
         :mod:`.loopcheckpoint`)."""
         out = {"register": self.register.copy()} | ({} if self.sums is None else {"sums": self.sums.copy()})
         return out | ({} if self.last is None else {"last": self.last.copy()})

@@ -1,4 +1,4 @@
-"""The wake's memory: a stroboscopic map of the plates that remembers the wingbeat before.
+"""The wake's memory: a stroboscopic map of the plates that remembers the wingbeats before.
 
 :class:`~.fullmap.FullCoupledMap` runs one wingbeat from a wake built on the trim's path, so
 its linearisation ``z_{k+1} = A z_k + P du_{k-m-1} + Q du_{k-m}`` (:mod:`.linearise`) assumes
@@ -11,21 +11,26 @@ and by 7.3, 6.5, 5.9 in the next three, where the map predicts 9.8, 8.5, 7.2; th
 62 to 81 % of each later wingbeat's change. A design on that map holds its own linear model
 and loses the plant (the closed loop grew by about 6 a wingbeat, alternating in sign).
 
-:func:`identify_memory` measures the next term of the map on released flights, each the
-trim's tether followed by a few free wingbeats beside the unperturbed one:
+:func:`identify_memory` measures the next terms of the map on released flights, pairs of
+them (central differences), each the trim's tether followed by a few free wingbeats:
 
-    z_{k+1} = A z_k + M z_{k-1} + sum_c [Q_c du_{k-m_c} + P_c du_{k-m_c-1} + N_c du_{k-m_c-2}]
+    z_{k+1} = A z_k + sum_l M_l z_{k-l}
+              + sum_c [Q_c du_{k-m_c} + P_c du_{k-m_c-1} + sum_l N_lc du_{k-m_c-1-l}]
+
+(l = 1..L, the wingbeats the memory reaches back). For L = 1:
 
 * a state perturbation ``h e_j`` at the release: ``A e_j = dz_1 / h`` (the map's column, on
-  the flight's own path) and ``M e_j = (dz_2 - A dz_1) / h`` (the wake shed in the first
+  the flight's own path) and ``M_1 e_j = (dz_2 - A dz_1) / h`` (the wake shed in the first
   wingbeat acting on the second);
 * an input pulse ``h`` on input c (issued at the release, taken back at the next sample): its
   first effect ``Q_c = dz_{m+1} / h``, then ``P_c = (dz_{m+2} - A dz_{m+1}) / h`` (the input
-  held until the blend phase, and the wake it shed), then ``N_c = (dz_{m+3} - A dz_{m+2} - M
-  dz_{m+1}) / h`` (that wake a wingbeat later).
+  held until the blend phase, and the wake it shed), then ``N_1c = (dz_{m+3} - A dz_{m+2} -
+  M_1 dz_{m+1}) / h`` (that wake a wingbeat later); longer memories go on the same way.
 
-The memory of two wingbeats back and more is left out; ``scripts/plates_markov.py --memory``
-measures what it leaves on an independent direction. Positions do not enter (their columns
+The memory further back than L is left out; ``scripts/plates_markov.py --memory`` measures
+what it leaves on an independent direction. On the Mars plates this does not converge in L
+(docs/flight_control.md): one wingbeat of memory predicts the second wingbeat within 4 %, two
+the third within 12 %, and neither design held the plant. Positions do not enter (their columns
 are the identity in ``A`` and zero in ``M``): nothing in the flight depends on where it is.
 The result is a :class:`~.linearise.Linearisation` with ``M`` and ``N`` set, which
 :func:`~.controllers.augmented_system`, :func:`~.controllers.design_lqr` and
@@ -157,7 +162,7 @@ def _assemble(
     L: int,
 ) -> dict[str, FloatArray]:
     """The map's matrices from the runs' differences ``dz_k`` (module docstring): a state run
-    ``dz_{l+1} = A dz_l + sum_{i<=l} M_i dz_{l+1-i}``, a pulse on input c of delay m
+    ``dz_{l+1} = A dz_l + sum_{i<=l} M_i dz_{l-i}``, a pulse on input c of delay m
     ``dz_{m+1+j} = A dz_{m+j} + sum_{1<=i<j} M_i dz_{m+j-i} + B_j h`` (``B_0 = Q``, ``B_1 =
     P``, ``B_{1+l} = N_l``)."""
     A = A0.copy()
