@@ -39,6 +39,9 @@ from wingbeat.multibody.wakememory import identify_memory
 CASE = load_case("fruitfly-earth")
 T = CASE.kinematics.period_s
 SPC = 16
+#: the flies' latencies (pitch 10 ms, roll 5 ms, yaw 10 ms; height 10 ms too, so that every
+#: input acts within its wingbeat and the identification's runs are a wingbeat shorter)
+FLIES = (10e-3, 5e-3, 10e-3, 10e-3)
 _LEVEL = BodyState(0, 0.0, np.zeros(3), np.eye(3), np.zeros(3), np.zeros(3))
 
 
@@ -133,7 +136,7 @@ def test_a_design_that_knows_the_memory_holds_the_plant_and_the_first_order_one_
 
 @pytest.fixture(scope="module")
 def qs():
-    smap = StroboscopicMap(CASE, steps_per_cycle=SPC, latency_s=(10e-3, 5e-3, T, T), blend_fraction=0.15)
+    smap = StroboscopicMap(CASE, steps_per_cycle=SPC, latency_s=FLIES, blend_fraction=0.15)
     trim = trim_hover(smap)
     return smap, trim, linearise(smap, trim, 1e-4)
 
@@ -144,9 +147,7 @@ def test_identified_memory_of_the_quasi_steady_plant_is_zero(qs):
     to 3e-5 with a memory of one wingbeat: the third-order rest of central differences). On the
     Mars plates the memory's rate columns are several times A's (docs)."""
     smap, trim, lin = qs
-    loop = ClosedLoopFlight(
-        CASE, None, latency_s=(10e-3, 5e-3, T, T), blend_fraction=0.15, steps_per_cycle=SPC
-    )
+    loop = ClosedLoopFlight(CASE, None, latency_s=FLIES, blend_fraction=0.15, steps_per_cycle=SPC)
     path = loop.orbit(trim.start())
     mem = identify_memory(loop, lin, 1, path, wingbeats=2, lateral_step_scale=3e-4)
     assert mem.M.shape == (2, 12, 12) and mem.N.shape == (2, 12, 4)
