@@ -44,7 +44,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from wingbeat.cases import load_case
 from wingbeat.io.files import write_text_atomic
-from wingbeat.multibody.bodystate import BodyState, load_path
+from wingbeat.multibody.bodystate import load_path
 from wingbeat.multibody.closedloop import ClosedLoopFlight
 from wingbeat.multibody.fullmap import trim_point
 from wingbeat.multibody.linearise import (
@@ -57,6 +57,7 @@ from wingbeat.multibody.linearise import (
     to_vector,
     trim_hover,
 )
+from wingbeat.multibody.wakememory import released_starts
 
 SPC = 50
 TETHERED = 3
@@ -73,36 +74,24 @@ def unstable_lateral(A: np.ndarray, d: np.ndarray) -> tuple[complex, np.ndarray]
     return complex(mu[j]), v / np.linalg.norm(v)
 
 
-def starts(fl: ClosedLoopFlight, trim: HoverTrim, start: BodyState, n: int, path, W: int) -> list[BodyState]:
-    """The body at the wingbeat starts after the release (W tethered wingbeats, then n free)."""
-    res = fl.run(W + n, start=(start, trim.inputs), tethered_cycles=W, tether_path=path)
-    N = fl.flight.steps_per_cycle
-    return [res.body_state(k * N, k) for k in range(W, W + n + 1)]
-
-
 def check(fl, trim, A, d, path, W, n, amplitudes, M=None) -> dict[str, object]:
     """The misses of ``A dz_k`` (and ``A dz_k + M dz_{k-1}``) against ``dz_{k+1}`` along the
     released flights (scaled)."""
     mu, v = unstable_lateral(A, d)
+    As = A * d[None, :] / d[:, None]
+    Ms = [] if M is None else [Ml * d[None, :] / d[:, None] for Ml in M]
     z0 = to_vector(trim.body, trim.body)
-    base = starts(fl, trim, trim.body, n, path, W)
+    base = released_starts(fl, trim, trim.body, n, W, path)
     out: dict[str, object] = {"multiplier": [mu.real, mu.imag], "vector_scaled": v.tolist(), "runs": []}
     for eps in amplitudes:
-        pert = from_vector(z0 + eps * v * d, trim.body)
-        pert = BodyState(0, 0.0, pert.position_m, pert.attitude, pert.velocity_m_s, pert.omega_rad_s)
-        run = starts(fl, trim, pert, n, path, W)
-        dz = [(to_vector(p, trim.body) - to_vector(b, trim.body)) / d for p, b in zip(run, base, strict=True)]
+        run = released_starts(fl, trim, from_vector(z0 + eps * v * d, trim.body), n, W, path)
+        dz = [(p - b) / d for p, b in zip(run, base, strict=True)]
         rows = []
         for k in range(n):
-            pred = (A * d[None, :] / d[:, None]) @ dz[k]
+            pred = As @ dz[k]
             if M is not None:
                 mem = pred + sum(
-                    (
-                        (Ml * d[None, :] / d[:, None]) @ dz[k - 1 - i]
-                        for i, Ml in enumerate(M)
-                        if k - 1 - i >= 0
-                    ),
-                    np.zeros(12),
+                    (Ml @ dz[k - 1 - i] for i, Ml in enumerate(Ms) if k - 1 - i >= 0), np.zeros(12)
                 )
                 extra = {
                     "miss_memory": float(np.linalg.norm(dz[k + 1] - mem) / np.linalg.norm(dz[k + 1])),

@@ -45,12 +45,10 @@ FLIES = (10e-3, 5e-3, 10e-3, 10e-3)
 _LEVEL = BodyState(0, 0.0, np.zeros(3), np.eye(3), np.zeros(3), np.zeros(3))
 
 
-def _synthetic(rng, lat, memory=True):
+def _synthetic(rng, lat):
     A = 0.3 * rng.standard_normal((12, 12))
     P, Q = rng.standard_normal((12, 4)), rng.standard_normal((12, 4))
-    M, N = (
-        (0.2 * rng.standard_normal((2, 12, 12)), rng.standard_normal((2, 12, 4))) if memory else (None, None)
-    )
+    M, N = 0.2 * rng.standard_normal((2, 12, 12)), rng.standard_normal((2, 12, 4))
     trim = HoverTrim(None, np.zeros(4), 0.0, 0)  # type: ignore[arg-type]
     return Linearisation(A, P, Q, T, lat, trim, 1e-4, M=M, N=N)
 

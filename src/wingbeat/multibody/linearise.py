@@ -388,7 +388,9 @@ def with_lateral(lon: Linearisation, lat: Linearisation) -> Linearisation:
 
     M = N = None
     if lon.M is not None and lon.N is not None:
-        La, Na = (None, None) if lat.M is None or lat.N is None else (lat.M, lat.N)
-        M = np.array([states(a, None if La is None else La[i]) for i, a in enumerate(lon.M)])
-        N = np.array([inputs(a, None if Na is None else Na[i]) for i, a in enumerate(lon.N)])
+        L = len(lon.M)
+        lat_M = [None] * L if lat.M is None else list(lat.M)
+        lat_N = [None] * L if lat.N is None else list(lat.N)
+        M = np.array([states(a, b) for a, b in zip(lon.M, lat_M, strict=True)])
+        N = np.array([inputs(a, b) for a, b in zip(lon.N, lat_N, strict=True)])
     return replace(lon, A=states(lon.A, lat.A), P=inputs(lon.P, lat.P), Q=inputs(lon.Q, lat.Q), M=M, N=N)

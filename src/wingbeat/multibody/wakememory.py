@@ -48,9 +48,16 @@ from wingbeat.errors import InputError
 from wingbeat.liegroup import FloatArray
 from wingbeat.multibody.closedloop import BodyState, ClosedLoopFlight
 from wingbeat.multibody.controlinputs import INPUTS, input_latencies
-from wingbeat.multibody.linearise import LATERAL, Linearisation, from_vector, to_vector, with_lateral
+from wingbeat.multibody.linearise import (
+    LATERAL,
+    HoverTrim,
+    Linearisation,
+    from_vector,
+    to_vector,
+    with_lateral,
+)
 
-__all__ = ["identify_memory"]
+__all__ = ["identify_memory", "released_starts"]
 
 _MOVED = tuple(range(3, 12))  # the state components perturbed: attitude, velocity, rates
 
@@ -69,14 +76,14 @@ class _Pulse:
         return out
 
 
-def _starts(
-    loop: ClosedLoopFlight, lin: Linearisation, body: BodyState, n: int, W: int, path: Sequence[BodyState]
+def released_starts(
+    loop: ClosedLoopFlight, trim: HoverTrim, body: BodyState, n: int, W: int, path: Sequence[BodyState]
 ) -> list[FloatArray]:
-    """``z`` (about the trim) at the release and the ``n`` wingbeat starts after it."""
-    res = loop.run(W + n, start=(body, lin.trim.inputs), tethered_cycles=W, tether_path=path)
+    """``z`` about ``trim``'s body at the release and the ``n`` wingbeat starts after it: ``loop``
+    flown with ``trim``'s inputs from ``body``, after ``W`` wingbeats held on ``path``."""
+    res = loop.run(W + n, start=(body, trim.inputs), tethered_cycles=W, tether_path=path)
     N = loop.flight.steps_per_cycle
-    ref = lin.trim.body
-    return [to_vector(res.body_state(k * N), ref) for k in range(W, W + n + 1)]
+    return [to_vector(res.body_state(k * N), trim.body) for k in range(W, W + n + 1)]
 
 
 def identify_memory(
@@ -129,7 +136,7 @@ def identify_memory(
         pair = []
         for sign in (1.0, -1.0):
             loop.controller = _Pulse(np.asarray(trim.inputs, dtype=float), pulse(sign))
-            pair.append(_starts(loop, lin, start(sign), n, tethered, path))
+            pair.append(released_starts(loop, trim, start(sign), n, tethered, path))
         return [(a - b) / 2 for a, b in zip(*pair, strict=True)]
 
     z0 = to_vector(trim.body, trim.body)
@@ -191,7 +198,7 @@ def _assemble(
 
 def _state_start(ref: BodyState, z0: FloatArray, e: FloatArray) -> Callable[[float], BodyState]:
     """sign -> the body at the release, ``z0 + sign e`` about ``ref``."""
-    return lambda sign: _at_rest(from_vector(z0 + sign * e, ref))
+    return lambda sign: from_vector(z0 + sign * e, ref)  # (a state at t = 0 of wingbeat 0)
 
 
 def _pulse_of(du: FloatArray) -> Callable[[float], FloatArray]:
@@ -200,8 +207,3 @@ def _pulse_of(du: FloatArray) -> Callable[[float], FloatArray]:
 
 def _no_pulse(sign: float) -> FloatArray:
     return np.zeros(len(INPUTS))
-
-
-def _at_rest(b: BodyState) -> BodyState:
-    """``b`` at t = 0 of wingbeat 0 (the start a run takes)."""
-    return BodyState(0, 0.0, b.position_m, b.attitude, b.velocity_m_s, b.omega_rad_s)
